@@ -156,3 +156,31 @@ fn only_wall_particles_near_soil_are_active() {
     let (active, all) = sim.wall_particles();
     assert!(active > 0 && active < all, "{active} of {all}");
 }
+
+/// The floor holds cohesionless soil at zero stress: a released coarse column (c = 0, so the
+/// spreading toe reaches the apex σ = 0, where its ghost no longer pushes it up) keeps every
+/// particle centre at least 0.4 Δx above the floor, and the spreading toe slows down instead of
+/// being squeezed out along the floor (frictionless beads there ran at several times the
+/// collapse speed and the deposit never came to rest).
+#[test]
+fn the_floor_holds_soil_at_the_apex_and_the_toe_slows_down() {
+    let mut s = coarse(0.55);
+    s.wall.motion = WallMotion::Release;
+    s.material.bulk_modulus_pa = 1.0e5;
+    let mut sim = SphSimulation::new(&s, &SetupOptions::default()).unwrap();
+    let dx = s.numerics.dx_m;
+    let e0 = sim.energies().potential_j;
+    let mut ke_peak: f64 = 0.0;
+    while sim.progress().time_s < 0.6 {
+        sim.step().unwrap();
+        ke_peak = ke_peak.max(sim.energies().kinetic_j);
+    }
+    for x in sim.view().position {
+        assert!(x[2] >= 0.4 * dx - 1e-12, "centre below 0.4 dx: {x:?}");
+    }
+    let ke = sim.energies().kinetic_j;
+    assert!(
+        ke < 0.1 * ke_peak && ke < 1e-3 * e0,
+        "kinetic energy at 0.6 s {ke:.3e} J, peak {ke_peak:.3e} J, E_Pi {e0:.3e} J"
+    );
+}

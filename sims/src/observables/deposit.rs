@@ -12,6 +12,10 @@ pub const TOE_MIN_COVERAGE: f64 = 0.25;
 pub const TOE_MAX_GAP_BINS: usize = 1;
 /// The repose fit uses the surface between these fractions of h_f.
 pub const REPOSE_WINDOW: (f64, f64) = (0.15, 0.85);
+/// …and only bins at least this many spacings high: a bin one particle thick is a monolayer
+/// on the floor (the apron a coarse SPH deposit spreads at zero confining stress), whose top
+/// is the particle size, not a point of the sloping surface.
+pub const REPOSE_MIN_HEIGHT_SPACINGS: f64 = 1.5;
 
 /// What the final surface says about the deposit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,15 +62,17 @@ impl Deposit {
     ///   bin. A few stray grains beyond the toe, or a sparse fringe, do not move it.
     /// - **α_r**: least-squares line h = c₀ − r tan α_r through the bin centres (r) and
     ///   heights of every non-empty bin inside r_f whose height lies in
-    ///   [`REPOSE_WINDOW`]·h_f: this leaves out the flat top or tip and the thin toe.
+    ///   [`REPOSE_WINDOW`]·h_f and above [`REPOSE_MIN_HEIGHT_SPACINGS`] spacings: this leaves
+    ///   out the flat top or tip, the thin toe and a one-particle apron.
     pub fn from_profile(profile: &Profile) -> Result<Deposit, DepositError> {
         let r_f_m = toe(profile).ok_or(DepositError::Empty)?;
         let h_f_m = centre_height(profile);
         let (lo, hi) = REPOSE_WINDOW;
+        let h_min = (lo * h_f_m).max(REPOSE_MIN_HEIGHT_SPACINGS * profile.spacing_m);
         let bins: Vec<(f64, f64)> = (0..profile.len())
             .filter(|&k| profile.count[k] > 0 && profile.r_centre(k) <= r_f_m)
             .map(|k| (profile.r_centre(k), profile.h_m[k]))
-            .filter(|&(_, h)| h >= lo * h_f_m && h <= hi * h_f_m)
+            .filter(|&(_, h)| h >= h_min && h <= hi * h_f_m)
             .collect();
         if bins.len() < 3 {
             return Err(DepositError::TooFewSurfaceBins {
@@ -236,6 +242,47 @@ mod tests {
         );
         assert!(
             (d.repose_angle_deg - 25.0).abs() < 1.5,
+            "α = {}",
+            d.repose_angle_deg
+        );
+    }
+
+    #[test]
+    fn a_one_particle_apron_beyond_a_low_cone_does_not_flatten_the_angle() {
+        // A cone only 6 spacings high (h_f = 0.03 m, 25°, as coarse SPH deposits are), and a
+        // monolayer apron on the floor from its toe out to 0.1 m beyond it: 0.15 h_f is below
+        // one spacing, so the apron bins (h = dx) would sit inside the height window.
+        let dx = 0.005;
+        let t = 25f64.to_radians().tan();
+        let mut p = cone_lattice(dx, 0.03, t, 0.03, 0.0, 1);
+        let bare = measure(&p, 0.05);
+        let toe = 0.03 / t;
+        let n = (0.4 / dx) as i64;
+        for j in -n..n {
+            for i in -n..n {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                let r = x.hypot(y);
+                if r > toe && r < toe + 0.1 {
+                    p.position.push([x, y, 0.5 * dx]);
+                    p.velocity.push([0.0; 3]);
+                    p.mass.push(1.0);
+                }
+            }
+        }
+        let d = measure(&p, 0.05);
+        // The apron changes nothing: the same bins, the same line as the bare cone.
+        assert!(d.window.1 < toe, "window {:?} reaches the apron", d.window);
+        assert_eq!(d.window, bare.window);
+        assert!(
+            (d.repose_angle_deg - bare.repose_angle_deg).abs() < 1e-9,
+            "α = {} with the apron, {} without",
+            d.repose_angle_deg,
+            bare.repose_angle_deg
+        );
+        // A 6-spacing staircase under a 25° line: within 5° of it (the tall cones above test
+        // the accuracy; this one tests the apron).
+        assert!(
+            (d.repose_angle_deg - 25.0).abs() < 5.0,
             "α = {}",
             d.repose_angle_deg
         );

@@ -17,6 +17,14 @@ use crate::sim::{Energies, ParticleView, PhysicsError, Progress, SetupError, Set
 use crate::walls::{cylinder_gap, floor_gap, Cylinder, Motion};
 use rayon::prelude::*;
 
+/// Lowest height of a soil particle's centre, as a fraction of Δx. A particle whose centre
+/// nears the floor nears its own ghost, whose pair terms vanish with the distance (∇W(0) = 0):
+/// it loses its no-slip friction and is squeezed out from under the pile as a frictionless
+/// bead (cohesionless soil at the apex gets no push from its ghost, so gravity brings it
+/// there). Half a spacing is where the bottom layer starts; 0.4 leaves room for its elastic
+/// settlement (at 0.5 the clamp stiffens the settling column: σ_xx/σ_zz 0.33 instead of 0.43).
+const FLOOR_CONTACT_OVER_DX: f64 = 0.4;
+
 /// A running SPH simulation of one scene.
 ///
 /// Wall particles (brief §A9) are dynamic boundary particles with imposed kinematics
@@ -341,6 +349,7 @@ impl SphSimulation {
         let p0 = &self.p0;
         let rates = &self.rates;
         let floor = self.floor;
+        let z_min = FLOOR_CONTACT_OVER_DX * self.dx;
         let u_r = self.u_r;
         let wall_radius = self
             .cylinder
@@ -362,8 +371,8 @@ impl SphSimulation {
                 // Applied to the final state of a step only: clamping the predictor's
                 // velocity as well would leave a downward final velocity that never moves
                 // the particle (phantom kinetic energy).
-                if last && floor && x[2] < 0.0 {
-                    x[2] = -x[2];
+                if last && floor && x[2] < z_min {
+                    x[2] = z_min;
                     v[2] = v[2].max(0.0);
                 }
                 // Likewise the cylinder: the wall particles push only through their stress,
