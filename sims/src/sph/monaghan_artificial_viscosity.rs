@@ -23,7 +23,15 @@ impl ArtificialViscosity {
         if vx >= 0.0 {
             return 0.0;
         }
-        let phi = phi_ij(self.h, vx, r2);
+        self.pi_from_phi(vx, phi_ij(self.h, vx, r2), rho_bar)
+    }
+
+    /// [`Self::pi_ij`] with φ_ij already computed (the sweep needs φ for Eq. 17 anyway).
+    #[inline]
+    pub fn pi_from_phi(&self, vx: f64, phi: f64, rho_bar: f64) -> f64 {
+        if vx >= 0.0 {
+            return 0.0;
+        }
         (-self.alpha * self.c * phi + self.beta * phi * phi) / rho_bar
     }
 }

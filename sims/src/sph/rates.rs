@@ -4,12 +4,14 @@
 //! Ghosts are implicit: the mirror of soil particle j in the floor, at (x_j, y_j, −z_j) with
 //! v_g = −v_j (no slip, no penetration) and the same ρ, σ, m (the paper copies the stress),
 //! is within 2h of soil particle i only if j itself is (|x_i − x_g| ≥ |x_i − x_j| for z ≥ 0),
-//! so the soil rows of the neighbour list already hold every ghost candidate, plus i's own
-//! mirror. No ghost arrays are built and nothing is rebuilt per stage.
+//! so i's neighbours already hold every ghost candidate, plus i's own mirror. No ghost
+//! arrays are built and nothing is rebuilt per stage.
 //!
-//! The sweep is a per-particle gather in the list's fixed (ascending) order, so the result
-//! does not depend on the thread count. Effects are const generics: an effect that is off is
-//! compiled out of the pair loop rather than tested per pair.
+//! The list is a half list (each pair once): a soil pair's kernel gradient, viscosity and
+//! stress terms are computed once and shared by Newton's third law ([`pair_sym`]); see
+//! [`sweep`] for the two passes that keep every sum in a fixed order, so the result does not
+//! depend on the thread count. Effects are const generics: an effect that is off is compiled
+//! out of the pair loop rather than tested per pair.
 
 use super::drucker_prager::{jaumann_rate, DruckerPrager};
 use super::kernel::CubicSpline;
@@ -64,8 +66,9 @@ pub struct Params {
     pub floor: bool,
 }
 
-#[derive(Default)]
-struct Acc {
+/// What one particle has summed so far.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Acc {
     drho: f64,
     grad_v: [[f64; 3]; 3],
     acc: [f64; 3],
@@ -87,6 +90,134 @@ struct Image<'a> {
     /// particle. The floor's no-slip velocity −v (used for the strain rate and viscosity)
     /// would make sliding soil at the toe lose density without limit, and σ/ρ² then grows.
     v_rho: Option<[f64; 3]>,
+}
+
+/// The share of a half-list pair (i, j), i < j, that goes to j: what `pair_sym` computed
+/// once for both (Newton's third law for Eq. 4, the mirror terms of Eqs. 3 and 15).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Slot {
+    /// m_i v_ij · ∇_i W_ij (= m_i v_ji · ∇_j W_ji).
+    drho: f64,
+    /// vol_i v_ij and ∇_i W_ij: j's velocity gradient gets −vol_i v_ij ⊗ ∇_i W_ij.
+    a: [f64; 3],
+    g: [f64; 3],
+    /// −m_i T_ij ∇_i W_ij (T symmetric in i and j).
+    acc: [f64; 3],
+    phi: f64,
+}
+
+/// Work arrays of the half-list sweep, sized at each neighbour-list rebuild (never inside
+/// a step): one [`Slot`] per half-list entry, each particle's row sums, and the transposed
+/// list (for every j, the entries (i, j) with i < j, in ascending i), so that every particle
+/// sums its contributions in one fixed order whatever the thread count.
+#[derive(Debug, Default)]
+pub struct HalfPairs {
+    slots: Vec<Slot>,
+    rows: Vec<Acc>,
+    in_offsets: Vec<u32>,
+    /// (entry index, i) of each incoming pair.
+    incoming: Vec<(u32, u32)>,
+}
+
+impl HalfPairs {
+    /// Rebuild the transposed index of the half list `nl` over `n` particles.
+    pub fn rebuild(&mut self, nl: &NeighbourList, n: usize) {
+        self.slots.clear();
+        self.slots.resize(nl.entries(), Slot::default());
+        self.rows.clear();
+        self.rows.resize(n, Acc::default());
+        self.in_offsets.clear();
+        self.in_offsets.resize(n + 1, 0);
+        for i in 0..nl.len() {
+            for &j in nl.of(i) {
+                self.in_offsets[j as usize + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            self.in_offsets[k + 1] += self.in_offsets[k];
+        }
+        self.incoming.clear();
+        self.incoming.resize(nl.entries(), (0, 0));
+        let mut fill: Vec<u32> = self.in_offsets[..n].to_vec();
+        let off = nl.offsets();
+        for i in 0..nl.len() {
+            for (e, &j) in (off[i]..off[i + 1]).zip(nl.of(i)) {
+                let f = &mut fill[j as usize];
+                self.incoming[*f as usize] = (e, i as u32);
+                *f += 1;
+            }
+        }
+    }
+
+    fn incoming_of(&self, j: usize) -> &[(u32, u32)] {
+        &self.incoming[self.in_offsets[j] as usize..self.in_offsets[j + 1] as usize]
+    }
+}
+
+/// The soil pair (i, j): i's share into `acc`, j's share returned. Same terms as [`pair`],
+/// each computed once.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_sym<const AV: bool, const AS: bool>(
+    acc: &mut Acc,
+    p: &Params,
+    (xi, vi, rho_i, sig_i_over, m_i, vol_i): (&[f64; 3], &[f64; 3], f64, &Sym, f64, f64),
+    (xj, vj, rho_j, sig_j_over, m_j, vol_j): (&[f64; 3], &[f64; 3], f64, &Sym, f64, f64),
+    r_ij: Option<(&Sym, &Sym)>,
+) -> Slot {
+    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let h = p.kernel.h;
+    if r2 >= 4.0 * h * h || r2 == 0.0 {
+        return Slot::default();
+    }
+    let r = r2.sqrt();
+    let gw = p.kernel.grad_over_r(r);
+    let g = [d[0] * gw, d[1] * gw, d[2] * gw];
+    let vij = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+    let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
+    let vg = vij[0] * g[0] + vij[1] * g[1] + vij[2] * g[2];
+    acc.drho += m_j * vg;
+    for (row, va) in acc.grad_v.iter_mut().zip(vij) {
+        for (l, gb) in row.iter_mut().zip(g) {
+            *l -= vol_j * va * gb;
+        }
+    }
+    let phi = phi_ij(h, vx, r2);
+    let phi_abs = phi.abs();
+    if phi_abs > acc.phi_max {
+        acc.phi_max = phi_abs;
+    }
+    let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + sig_j_over[k]);
+    if AV {
+        let pi = p.av.pi_from_phi(vx, phi, 0.5 * (rho_i + rho_j));
+        t[0] -= pi;
+        t[1] -= pi;
+        t[2] -= pi;
+    }
+    if AS {
+        if let Some((ri, rj)) = r_ij {
+            let f = (p.kernel.w(r) * p.inv_w_dx).powf(p.as_n);
+            for k in 0..6 {
+                t[k] += f * (ri[k] + rj[k]);
+            }
+        }
+    }
+    let tg = [
+        t[0] * g[0] + t[3] * g[1] + t[5] * g[2],
+        t[3] * g[0] + t[1] * g[1] + t[4] * g[2],
+        t[5] * g[0] + t[4] * g[1] + t[2] * g[2],
+    ];
+    for (a, t) in acc.acc.iter_mut().zip(tg) {
+        *a += m_j * t;
+    }
+    Slot {
+        drho: m_i * vg,
+        a: [vol_i * vij[0], vol_i * vij[1], vol_i * vij[2]],
+        g,
+        acc: [-m_i * tg[0], -m_i * tg[1], -m_i * tg[2]],
+        phi: phi_abs,
+    }
 }
 
 /// Accumulate the pair (i, image j) into `acc`.
@@ -159,11 +290,20 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool>(
     }
 }
 
-/// Compute the rates of every particle in `f` into `out` (same length as `f.x`).
-pub fn compute(f: &Fields<'_>, nl: &NeighbourList, p: &Params, fx: Effects, out: &mut [Rate]) {
+/// Compute the rates of every particle in `f` into `out` (same length as `f.x`) from the
+/// half neighbour list `nl` (each pair once, j > i) and its work arrays `hp` (built by
+/// [`HalfPairs::rebuild`] for this list).
+pub fn compute(
+    f: &Fields<'_>,
+    nl: &NeighbourList,
+    hp: &mut HalfPairs,
+    p: &Params,
+    fx: Effects,
+    out: &mut [Rate],
+) {
     macro_rules! go {
         ($av:literal, $as_:literal, $pl:literal, $ja:literal) => {
-            sweep::<$av, $as_, $pl, $ja>(f, nl, p, out)
+            sweep::<$av, $as_, $pl, $ja>(f, nl, hp, p, out)
         };
     }
     match (fx.viscosity, fx.stress, fx.plasticity, fx.jaumann) {
@@ -195,106 +335,231 @@ pub struct Effects {
     pub jaumann: bool,
 }
 
+/// Rows per task below which pass 1 runs sequentially.
+const ROWS_PER_TASK: usize = 64;
+
+/// Two passes. Pass 1, parallel over the soil rows of the half list: each soil pair's terms
+/// once ([`pair_sym`]), i's share summed into its row, j's share stored in the pair's slot;
+/// soil–wall pairs one-sided. Pass 2, parallel over soil particles: row sum + incoming slots
+/// (ascending i) + the floor's ghosts, then the constitutive rate. Every sum runs in a fixed
+/// order, so the result does not depend on the thread count. Wall particles keep their
+/// density and stress (see `SphSimulation`): no rates.
 fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
     f: &Fields<'_>,
     nl: &NeighbourList,
+    hp: &mut HalfPairs,
     p: &Params,
     out: &mut [Rate],
 ) {
-    out.par_iter_mut().enumerate().for_each(|(i, o)| {
-        // Wall particles keep their density and stress (see `SphSimulation`): no sweep.
-        *o = if i < f.n_soil {
-            particle::<AV, AS, PL, JA, true>(f, nl, p, i)
+    let ns = f.n_soil;
+    let off = nl.offsets();
+    let base = off[0] as usize;
+    let HalfPairs { slots, rows, .. } = hp;
+    rows_pass::<AV, AS>(
+        f,
+        nl,
+        p,
+        0..ns,
+        &mut rows[..ns],
+        &mut slots[..off[ns] as usize - base],
+        base,
+    );
+    let hp = &*hp;
+    out.par_iter_mut().enumerate().for_each(|(j, o)| {
+        *o = if j < ns {
+            gather::<AV, AS, PL, JA>(f, nl, hp, p, j)
         } else {
             Rate::default()
         };
     });
 }
 
-#[inline(always)]
-fn particle<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const SOIL: bool>(
+/// Pass 1 over soil rows `range` (split in halves with `rayon::join`, so each task owns its
+/// rows' slots: no allocation, no shared writes).
+fn rows_pass<const AV: bool, const AS: bool>(
     f: &Fields<'_>,
     nl: &NeighbourList,
     p: &Params,
-    i: usize,
-) -> Rate {
-    let (xi, vi, rho_i, sig_i) = (&f.x[i], &f.v[i], f.rho[i], &f.sigma[i]);
-    let inv2 = 1.0 / (rho_i * rho_i);
-    let sig_over: Sym = std::array::from_fn(|k| sig_i[k] * inv2);
-    let r_at = |k: usize| -> Option<&Sym> {
-        if AS {
-            match (f.r_as, f.tensile) {
-                (Some(r), Some(t)) if t[k] => Some(&r[k]),
-                _ => None,
-            }
-        } else {
-            None
-        }
-    };
-    let r_i = if AS {
-        Some(f.r_as.map(|r| &r[i]).unwrap_or(&[0.0; 6]))
-    } else {
-        None
-    };
+    range: std::ops::Range<usize>,
+    rows: &mut [Acc],
+    slots: &mut [Slot],
+    base: usize,
+) {
+    let off = nl.offsets();
+    if range.len() > ROWS_PER_TASK {
+        let mid = range.start + range.len() / 2;
+        let split = off[mid] as usize - base;
+        let (ra, rb) = rows.split_at_mut(mid - range.start);
+        let (sa, sb) = slots.split_at_mut(split);
+        rayon::join(
+            || rows_pass::<AV, AS>(f, nl, p, range.start..mid, ra, sa, base),
+            || rows_pass::<AV, AS>(f, nl, p, mid..range.end, rb, sb, off[mid] as usize),
+        );
+        return;
+    }
     let two_h = p.kernel.support();
-    let mut acc = Acc::default();
-    for &j in nl.of(i) {
-        let j = j as usize;
-        let r_j = r_at(j);
-        // Artificial stress only where one of the two is tensile.
-        let r_pair = if AS && (r_j.is_some() || r_at(i).is_some()) {
-            r_i
-        } else {
-            None
-        };
-        let r_j = r_pair.map(|_| r_j.unwrap_or(&[0.0; 6]));
-        let xj = f.x[j];
-        if SOIL && j >= f.n_soil {
-            let d2 = (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
-            acc.touches_wall |= d2 < two_h * two_h;
+    for (i, acc_out) in range.zip(rows.iter_mut()) {
+        let (xi, vi, rho_i, m_i) = (&f.x[i], &f.v[i], f.rho[i], f.mass[i]);
+        let sig_over_i = over_rho2(&f.sigma[i], rho_i);
+        let vol_i = m_i / rho_i;
+        let r_i = tensile_stress::<AS>(f, i);
+        let mut acc = Acc::default();
+        let row = nl.of(i);
+        let first = off[i] as usize - base;
+        for (&j, slot) in row.iter().zip(&mut slots[first..first + row.len()]) {
+            let j = j as usize;
+            let xj = &f.x[j];
+            let r_j = tensile_stress::<AS>(f, j);
+            let r_pair = (r_i.is_some() || r_j.is_some())
+                .then(|| (r_i.unwrap_or(&ZERO), r_j.unwrap_or(&ZERO)));
+            if j >= f.n_soil {
+                let d2 =
+                    (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
+                acc.touches_wall |= d2 < two_h * two_h;
+                let image = Image {
+                    x: *xj,
+                    v: f.v[j],
+                    rho: f.rho[j],
+                    sigma: &f.sigma[j],
+                    mass: f.mass[j],
+                    r_as: r_pair.map(|r| r.1),
+                    wall: true,
+                    v_rho: None,
+                };
+                pair::<AV, AS, true>(
+                    &mut acc,
+                    p,
+                    xi,
+                    vi,
+                    rho_i,
+                    &sig_over_i,
+                    r_pair.map(|r| r.0),
+                    image,
+                );
+                *slot = Slot::default();
+            } else {
+                let rho_j = f.rho[j];
+                let m_j = f.mass[j];
+                *slot = pair_sym::<AV, AS>(
+                    &mut acc,
+                    p,
+                    (xi, vi, rho_i, &sig_over_i, m_i, vol_i),
+                    (
+                        xj,
+                        &f.v[j],
+                        rho_j,
+                        &over_rho2(&f.sigma[j], rho_j),
+                        m_j,
+                        m_j / rho_j,
+                    ),
+                    r_pair,
+                );
+            }
         }
-        let image = Image {
-            x: xj,
-            v: f.v[j],
-            rho: f.rho[j],
-            sigma: &f.sigma[j],
-            mass: f.mass[j],
-            r_as: r_j,
-            wall: j >= f.n_soil,
-            v_rho: None,
+        *acc_out = acc;
+    }
+}
+
+const ZERO: Sym = [0.0; 6];
+
+#[inline(always)]
+fn over_rho2(sig: &Sym, rho: f64) -> Sym {
+    let inv2 = 1.0 / (rho * rho);
+    std::array::from_fn(|k| sig[k] * inv2)
+}
+
+/// R_k when the artificial stress is on and particle k is tensile.
+#[inline(always)]
+fn tensile_stress<'a, const AS: bool>(f: &Fields<'a>, k: usize) -> Option<&'a Sym> {
+    if !AS {
+        return None;
+    }
+    match (f.r_as, f.tensile) {
+        (Some(r), Some(t)) if t[k] => Some(&r[k]),
+        _ => None,
+    }
+}
+
+/// Pass 2 for soil particle j.
+#[inline(always)]
+fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
+    f: &Fields<'_>,
+    nl: &NeighbourList,
+    hp: &HalfPairs,
+    p: &Params,
+    j: usize,
+) -> Rate {
+    let mut acc = hp.rows[j];
+    for &(e, _) in hp.incoming_of(j) {
+        let s = &hp.slots[e as usize];
+        acc.drho += s.drho;
+        for (row, a) in acc.grad_v.iter_mut().zip(s.a) {
+            for (l, g) in row.iter_mut().zip(s.g) {
+                *l -= a * g;
+            }
+        }
+        for (a, t) in acc.acc.iter_mut().zip(s.acc) {
+            *a += t;
+        }
+        if s.phi > acc.phi_max {
+            acc.phi_max = s.phi;
+        }
+    }
+    if p.floor {
+        let (xj, vj, rho_j) = (&f.x[j], &f.v[j], f.rho[j]);
+        let sig_over = over_rho2(&f.sigma[j], rho_j);
+        let r_j = tensile_stress::<AS>(f, j);
+        let two_h = p.kernel.support();
+        // The floor's ghost of every soil neighbour n, in ascending n (incoming i < j, then
+        // the row's n > j), then j's own ghost.
+        let ghost = |acc: &mut Acc, n: usize| {
+            let xn = f.x[n];
+            if n >= f.n_soil || xj[2] + xn[2] >= two_h {
+                return;
+            }
+            let r_n = tensile_stress::<AS>(f, n);
+            let r_pair = (r_j.is_some() || r_n.is_some())
+                .then(|| (r_j.unwrap_or(&ZERO), r_n.unwrap_or(&ZERO)));
+            let vn = f.v[n];
+            let image = Image {
+                x: [xn[0], xn[1], -xn[2]],
+                v: [-vn[0], -vn[1], -vn[2]],
+                rho: f.rho[n],
+                sigma: &f.sigma[n],
+                mass: f.mass[n],
+                r_as: r_pair.map(|r| r.1),
+                wall: false,
+                v_rho: Some([vn[0], vn[1], -vn[2]]),
+            };
+            pair::<AV, AS, true>(acc, p, xj, vj, rho_j, &sig_over, r_pair.map(|r| r.0), image);
         };
-        pair::<AV, AS, SOIL>(&mut acc, p, xi, vi, rho_i, &sig_over, r_pair, image);
-        // The floor's ghost of soil particle j.
-        if SOIL && p.floor && j < f.n_soil && xi[2] + xj[2] < two_h {
-            let vj = f.v[j];
-            let ghost = Image {
+        for &(_, i) in hp.incoming_of(j) {
+            ghost(&mut acc, i as usize);
+        }
+        for &n in nl.of(j) {
+            ghost(&mut acc, n as usize);
+        }
+        if 2.0 * xj[2] < two_h {
+            let r_self = r_j.map(|_| r_j.unwrap_or(&ZERO));
+            let image = Image {
                 x: [xj[0], xj[1], -xj[2]],
                 v: [-vj[0], -vj[1], -vj[2]],
-                rho: f.rho[j],
+                rho: rho_j,
                 sigma: &f.sigma[j],
                 mass: f.mass[j],
-                r_as: r_j,
+                r_as: r_self,
                 wall: false,
                 v_rho: Some([vj[0], vj[1], -vj[2]]),
             };
-            pair::<AV, AS, SOIL>(&mut acc, p, xi, vi, rho_i, &sig_over, r_pair, ghost);
+            pair::<AV, AS, true>(&mut acc, p, xj, vj, rho_j, &sig_over, r_self, image);
         }
     }
-    // i's own ghost.
-    if SOIL && p.floor && 2.0 * xi[2] < two_h {
-        let r_self = if AS && r_at(i).is_some() { r_i } else { None };
-        let ghost = Image {
-            x: [xi[0], xi[1], -xi[2]],
-            v: [-vi[0], -vi[1], -vi[2]],
-            rho: rho_i,
-            sigma: sig_i,
-            mass: f.mass[i],
-            r_as: r_self,
-            wall: false,
-            v_rho: Some([vi[0], vi[1], -vi[2]]),
-        };
-        pair::<AV, AS, SOIL>(&mut acc, p, xi, vi, rho_i, &sig_over, r_self, ghost);
-    }
+    finish::<PL, JA>(&acc, &f.sigma[j], p)
+}
+
+/// Strain rate, spin and Eq. (15) from the summed velocity gradient; gravity.
+#[inline(always)]
+fn finish<const PL: bool, const JA: bool>(acc: &Acc, sig_i: &Sym, p: &Params) -> Rate {
     let l = acc.grad_v;
     let eps: Sym = [
         l[0][0],
@@ -325,9 +590,7 @@ fn particle<const AV: bool, const AS: bool, const PL: bool, const JA: bool, cons
         }
     }
     let mut a = acc.acc;
-    if SOIL {
-        a[2] -= p.gravity;
-    }
+    a[2] -= p.gravity;
     Rate {
         drho: acc.drho,
         acc: a,
@@ -335,5 +598,227 @@ fn particle<const AV: bool, const AS: bool, const PL: bool, const JA: bool, cons
         lambda_dot,
         phi_max: acc.phi_max,
         touches_wall: acc.touches_wall,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::CellGrid;
+    use crate::sph::gray2001_artificial_stress::artificial_stress;
+    use crate::sph::scene::MaterialSpec;
+
+    /// Brute force over every ordered pair (i, j ≠ i), every soil particle's ghost and i's own
+    /// ghost, with the one-sided [`pair`]: the definition the half-list sweep must reproduce.
+    fn reference(f: &Fields<'_>, p: &Params) -> Vec<Rate> {
+        let two_h = p.kernel.support();
+        (0..f.x.len())
+            .map(|i| {
+                if i >= f.n_soil {
+                    return Rate::default();
+                }
+                let (xi, vi, rho_i) = (&f.x[i], &f.v[i], f.rho[i]);
+                let sig_over = over_rho2(&f.sigma[i], rho_i);
+                let r_i = tensile_stress::<true>(f, i);
+                let mut acc = Acc::default();
+                for j in 0..f.x.len() {
+                    if j == i {
+                        continue;
+                    }
+                    let r_j = tensile_stress::<true>(f, j);
+                    let r_pair = (r_i.is_some() || r_j.is_some())
+                        .then(|| (r_i.unwrap_or(&ZERO), r_j.unwrap_or(&ZERO)));
+                    let wall = j >= f.n_soil;
+                    let xj = f.x[j];
+                    if wall {
+                        let d2: f64 = (0..3).map(|k| (xi[k] - xj[k]).powi(2)).sum();
+                        acc.touches_wall |= d2 < two_h * two_h;
+                    }
+                    let image = Image {
+                        x: xj,
+                        v: f.v[j],
+                        rho: f.rho[j],
+                        sigma: &f.sigma[j],
+                        mass: f.mass[j],
+                        r_as: r_pair.map(|r| r.1),
+                        wall,
+                        v_rho: None,
+                    };
+                    pair::<true, true, true>(
+                        &mut acc,
+                        p,
+                        xi,
+                        vi,
+                        rho_i,
+                        &sig_over,
+                        r_pair.map(|r| r.0),
+                        image,
+                    );
+                    if !wall {
+                        let vj = f.v[j];
+                        let ghost = Image {
+                            x: [xj[0], xj[1], -xj[2]],
+                            v: [-vj[0], -vj[1], -vj[2]],
+                            rho: f.rho[j],
+                            sigma: &f.sigma[j],
+                            mass: f.mass[j],
+                            r_as: r_pair.map(|r| r.1),
+                            wall: false,
+                            v_rho: Some([vj[0], vj[1], -vj[2]]),
+                        };
+                        pair::<true, true, true>(
+                            &mut acc,
+                            p,
+                            xi,
+                            vi,
+                            rho_i,
+                            &sig_over,
+                            r_pair.map(|r| r.0),
+                            ghost,
+                        );
+                    }
+                }
+                let own = Image {
+                    x: [xi[0], xi[1], -xi[2]],
+                    v: [-vi[0], -vi[1], -vi[2]],
+                    rho: rho_i,
+                    sigma: &f.sigma[i],
+                    mass: f.mass[i],
+                    r_as: r_i,
+                    wall: false,
+                    v_rho: Some([vi[0], vi[1], -vi[2]]),
+                };
+                pair::<true, true, true>(&mut acc, p, xi, vi, rho_i, &sig_over, r_i, own);
+                finish::<true, true>(&acc, &f.sigma[i], p)
+            })
+            .collect()
+    }
+
+    /// A jittered block of soil on the floor with random velocities and stresses (some
+    /// tensile, so the artificial stress acts), next to a row of wall particles.
+    #[test]
+    fn half_list_sweep_matches_brute_force_over_all_pairs() {
+        let dx = 0.01;
+        let h = 1.2 * dx;
+        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut u = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (mut x, mut v, mut rho, mut sigma, mut mass) = (vec![], vec![], vec![], vec![], vec![]);
+        for k in 0..5 {
+            for j in 0..6 {
+                for i in 0..6 {
+                    let c = [i as f64, j as f64, k as f64 + 0.5];
+                    x.push(std::array::from_fn(|a| (c[a] + 0.3 * u()) * dx));
+                    v.push(std::array::from_fn(|_| 0.1 * u()));
+                    rho.push(1540.0 * (1.0 + 0.05 * u()));
+                    sigma.push(std::array::from_fn(|a| {
+                        if a < 3 {
+                            -200.0 + 700.0 * u()
+                        } else {
+                            100.0 * u()
+                        }
+                    }));
+                    mass.push(1540.0 * dx.powi(3));
+                }
+            }
+        }
+        let n_soil = x.len();
+        for k in 0..4 {
+            for j in 0..6 {
+                x.push([6.2 * dx, (j as f64) * dx, (k as f64 + 0.5) * dx]);
+                v.push([0.05, 0.0, 0.0]);
+                rho.push(1540.0);
+                sigma.push([-300.0, -300.0, -600.0, 0.0, 0.0, 0.0]);
+                mass.push(1540.0 * dx.powi(3));
+            }
+        }
+        let r_as: Vec<Sym> = sigma
+            .iter()
+            .zip(&rho)
+            .map(|(s, &r)| artificial_stress(s, r, 0.5))
+            .collect();
+        let tensile: Vec<bool> = r_as.iter().map(|r| r.iter().any(|c| *c != 0.0)).collect();
+        assert!(
+            tensile.iter().filter(|t| **t).count() > 10,
+            "the artificial stress must act"
+        );
+        let kernel = CubicSpline::new(h);
+        let material = MaterialSpec::default();
+        let p = Params {
+            kernel,
+            av: ArtificialViscosity {
+                alpha: 0.5,
+                beta: 0.1,
+                c: 10.0,
+                h,
+            },
+            dp: DruckerPrager::from_material(&material),
+            inv_w_dx: 1.0 / kernel.w(dx),
+            as_n: 2.55,
+            gravity: 9.81,
+            floor: true,
+        };
+        let f = Fields {
+            x: &x,
+            v: &v,
+            rho: &rho,
+            sigma: &sigma,
+            mass: &mass,
+            r_as: Some(&r_as),
+            tensile: Some(&tensile),
+            n_soil,
+        };
+        let cutoff = 2.0 * h + 0.2 * dx;
+        let mut grid = CellGrid::new(cutoff);
+        grid.rebuild(&x);
+        let mut nl = NeighbourList::new();
+        nl.build(&grid, &x, cutoff, true);
+        let mut hp = HalfPairs::default();
+        hp.rebuild(&nl, x.len());
+        let fx = Effects {
+            viscosity: true,
+            stress: true,
+            plasticity: true,
+            jaumann: true,
+        };
+        let mut out = vec![Rate::default(); x.len()];
+        compute(&f, &nl, &mut hp, &p, fx, &mut out);
+        let want = reference(&f, &p);
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-10 * scale;
+        let scale = |xs: &mut dyn Iterator<Item = f64>| xs.fold(0.0f64, |m, v| m.max(v.abs()));
+        let s_rho = scale(&mut want.iter().map(|r| r.drho));
+        let s_acc = scale(&mut want.iter().flat_map(|r| r.acc));
+        let s_sig = scale(&mut want.iter().flat_map(|r| r.dsig));
+        for (i, (a, b)) in out.iter().zip(&want).enumerate() {
+            assert!(
+                close(a.drho, b.drho, s_rho),
+                "drho {i}: {} vs {}",
+                a.drho,
+                b.drho
+            );
+            for k in 0..3 {
+                assert!(
+                    close(a.acc[k], b.acc[k], s_acc),
+                    "acc {i}.{k}: {:?} vs {:?}",
+                    a.acc,
+                    b.acc
+                );
+            }
+            for k in 0..6 {
+                assert!(
+                    close(a.dsig[k], b.dsig[k], s_sig),
+                    "dsig {i}.{k}: {:?} vs {:?}",
+                    a.dsig,
+                    b.dsig
+                );
+            }
+            assert!(close(a.phi_max, b.phi_max, b.phi_max.max(1e-30)), "phi {i}");
+            assert_eq!(a.touches_wall, b.touches_wall, "touches_wall {i}");
+        }
+        assert!(out.iter().any(|r| r.touches_wall) && s_acc > 0.0);
     }
 }

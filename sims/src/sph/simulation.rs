@@ -6,7 +6,7 @@ use super::gray2001_artificial_stress::{artificial_stress, may_be_tensile};
 use super::kernel::CubicSpline;
 use super::lattice;
 use super::monaghan_artificial_viscosity::ArtificialViscosity;
-use super::rates::{self, Fields, Params, Rate};
+use super::rates::{self, Fields, HalfPairs, Params, Rate};
 use super::scene::{InitialStress, SphScene, GRAVITY};
 use super::state::{Columns, Optional, WallStore};
 use super::tensor::Sym;
@@ -61,7 +61,9 @@ pub struct SphSimulation {
     opt: Optional,
     rates: Vec<Rate>,
     grid: CellGrid,
+    /// Half neighbour list (j > i) and the sweep's work arrays for it.
     nl: NeighbourList,
+    half: HalfPairs,
     x_at_build: Vec<[f64; 3]>,
     step: u64,
     time: f64,
@@ -222,6 +224,7 @@ impl SphSimulation {
             rates: Vec::with_capacity(cap),
             grid: CellGrid::new(cutoff),
             nl: NeighbourList::new(),
+            half: HalfPairs::default(),
             x_at_build: Vec::with_capacity(cap),
             step: 0,
             time: 0.0,
@@ -333,7 +336,14 @@ impl SphSimulation {
             tensile: self.opt.tensile.as_deref(),
             n_soil: self.n_soil,
         };
-        rates::compute(&f, &self.nl, &self.params, self.effects, &mut self.rates);
+        rates::compute(
+            &f,
+            &self.nl,
+            &mut self.half,
+            &self.params,
+            self.effects,
+            &mut self.rates,
+        );
         self.touching = self.rates[..self.n_soil].iter().any(|r| r.touches_wall);
     }
 
@@ -542,7 +552,8 @@ impl SphSimulation {
             }
         }
         self.grid.rebuild(&self.p.x);
-        self.nl.build(&self.grid, &self.p.x, self.cutoff, false);
+        self.nl.build(&self.grid, &self.p.x, self.cutoff, true);
+        self.half.rebuild(&self.nl, self.p.len());
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&self.p.x);
     }
