@@ -61,48 +61,90 @@ pub fn column(r_i: f64, h_i: f64, dx: f64) -> Vec<LatticePoint> {
 }
 
 /// One wall particle in cylindrical coordinates: its radius offset from the wall surface,
-/// angle, height, and the volume it stands for at t = 0.
+/// angle, height, and its place in the ring's nested refinement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallPoint {
     /// Distance from the wall surface r_w(t) to this particle's ring [m].
     pub offset: f64,
     pub theta: f64,
     pub z: f64,
-    /// Initial volume [m³] (mass = ρ₀ × volume).
-    pub volume: f64,
+    /// Particles of this ring at level 0 (arc spacing ≤ Δx at the initial radius).
+    pub n0: u32,
+    /// Refinement level at which this particle joins: a ring at level l has n0·2^l
+    /// particles, every level containing the ones before it.
+    pub level: u32,
+}
+
+impl WallPoint {
+    /// The level a ring needs when the wall surface is at `r_w`: the fewest particles with
+    /// arc spacing ≤ Δx there (at most `max_level`).
+    pub fn level_at(&self, r_w: f64, dx: f64, max_level: u32) -> u32 {
+        let need = 2.0 * PI * (r_w + self.offset) / (self.n0 as f64 * dx);
+        if need <= 1.0 {
+            0
+        } else {
+            (need.log2().ceil() as u32).min(max_level)
+        }
+    }
+
+    /// Volume [m³] each active particle of this ring stands for at level `l` and wall
+    /// radius `r_w`: its arc spacing × Δx².
+    pub fn volume_at(&self, r_w: f64, dx: f64, l: u32) -> f64 {
+        2.0 * PI * (r_w + self.offset) / ((self.n0 as u64) << l) as f64 * dx * dx
+    }
 }
 
 /// Wall rings outside the column: layer k at r_w + (k + ½) Δx, rows at z = (l + ½) Δx from
-/// `layers` rows below the floor up to `height`. Each ring has as many particles as it needs for arc spacing Δx at radius
-/// `r_final + (k + ½) Δx`, so the spacing never exceeds Δx as the wall expands (brief §A9:
-/// radially moving particles keep their angle; finer start spacing avoids insertion).
-pub fn wall(r_0: f64, r_final: f64, height: f64, layers: usize, dx: f64) -> Vec<WallPoint> {
+/// `layers` rows below the floor up to `height`. Radially moving particles keep their angle,
+/// so the arc spacing grows like r (brief §A9). Each ring is therefore refined in nested
+/// levels: n0 = ⌈2π(r_0 + offset)/Δx⌉ particles at level 0 and n0·2^L in all, with L the
+/// fewest levels that keep the spacing ≤ Δx out to `r_final`; as the wall expands the next
+/// level joins (see [`WallPoint::level_at`]), so the active spacing stays within (Δx/2, Δx]
+/// instead of starting r_final/r_0 times finer than needed. Returns the points and L.
+pub fn wall(r_0: f64, r_final: f64, height: f64, layers: usize, dx: f64) -> (Vec<WallPoint>, u32) {
     let rows = layer_count(height, dx);
     let mut out = Vec::new();
+    let mut max_level = 0;
     for k in 0..layers {
         let offset = (k as f64 + 0.5) * dx;
-        let n = ((2.0 * PI * (r_final.max(r_0) + offset) / dx).ceil() as usize).max(3);
-        let arc0 = 2.0 * PI * (r_0 + offset) / n as f64;
+        let n0 = ((2.0 * PI * (r_0 + offset) / dx).ceil() as u32).max(3);
+        let probe = WallPoint {
+            offset,
+            theta: 0.0,
+            z: 0.0,
+            n0,
+            level: 0,
+        };
+        let levels = probe.level_at(r_final.max(r_0), dx, 16);
+        max_level = max_level.max(levels);
+        let n = n0 << levels;
         // Rows continue `layers` rows below the floor, closing the corner: the ghost floor
         // mirrors soil only, and without these a soil particle could slip under the wall.
         for l in -(layers as i64)..rows as i64 {
             let z = (l as f64 + 0.5) * dx;
+            // Alternate rows are shifted by half a level-0 spacing.
+            let stagger = if (k as i64 + l).rem_euclid(2) == 0 {
+                0.0
+            } else {
+                0.5 * (1u64 << levels) as f64
+            };
             for j in 0..n {
-                let off = if (k as i64 + l).rem_euclid(2) == 0 {
-                    0.0
+                let level = if j == 0 {
+                    0
                 } else {
-                    0.5
+                    levels - j.trailing_zeros().min(levels)
                 };
                 out.push(WallPoint {
                     offset,
-                    theta: 2.0 * PI * (j as f64 + off) / n as f64,
+                    theta: 2.0 * PI * (j as f64 + stagger) / n as f64,
                     z,
-                    volume: arc0 * dx * dx,
+                    n0,
+                    level,
                 });
             }
         }
     }
-    out
+    (out, max_level)
 }
 
 #[cfg(test)]
@@ -137,15 +179,45 @@ mod tests {
         assert!((v / v_exact - 1.0).abs() < 0.01, "{}", v / v_exact);
     }
 
-    /// Wall arc spacing at the final radius is at most Δx.
+    /// The active arc spacing stays within (Δx/2, Δx] from r_0 out to r_final, and the
+    /// levels are nested: a ring at level l holds exactly the particles of level ≤ l, evenly
+    /// spaced (n0·2^l of them).
     #[test]
-    fn wall_spacing_stays_below_dx() {
-        let dx = 0.005;
-        let w = wall(0.05, 0.12, 0.03, 3, dx);
-        let per_ring = w
-            .iter()
-            .filter(|p| p.z == 0.5 * dx && p.offset == 0.5 * dx)
-            .count();
-        assert!(2.0 * PI * (0.12 + 0.5 * dx) / per_ring as f64 <= dx);
+    fn wall_spacing_stays_between_half_and_one_dx() {
+        let (dx, r_0, r_final) = (0.005, 0.05, 0.12);
+        let (w, max_level) = wall(r_0, r_final, 0.03, 3, dx);
+        assert!(max_level >= 1);
+        for k in 0..3 {
+            let offset = (k as f64 + 0.5) * dx;
+            let ring: Vec<&WallPoint> = w
+                .iter()
+                .filter(|p| p.z == 0.5 * dx && p.offset == offset)
+                .collect();
+            let mut r_w = r_0;
+            while r_w <= r_final {
+                let l = ring[0].level_at(r_w, dx, max_level);
+                let active: Vec<f64> = ring
+                    .iter()
+                    .filter(|p| p.level <= l)
+                    .map(|p| p.theta)
+                    .collect();
+                assert_eq!(active.len() as u32, ring[0].n0 << l);
+                let spacing = 2.0 * PI * (r_w + offset) / active.len() as f64;
+                assert!(
+                    spacing <= dx * (1.0 + 1e-12),
+                    "{spacing} at r_w = {r_w}, ring {k}"
+                );
+                assert!(
+                    spacing > 0.5 * dx || l == 0,
+                    "{spacing} at r_w = {r_w}, ring {k}"
+                );
+                // Evenly spaced: consecutive active angles differ by 2π / count.
+                for pair in active.windows(2) {
+                    let d = pair[1] - pair[0];
+                    assert!((d - 2.0 * PI / active.len() as f64).abs() < 1e-12);
+                }
+                r_w += 0.002;
+            }
+        }
     }
 }

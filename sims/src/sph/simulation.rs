@@ -149,13 +149,15 @@ impl SphSimulation {
         let points = if cylinder.is_present() {
             lattice::wall(g.r_i_m, r_final, h_top + cutoff, layers, dx)
         } else {
-            Vec::new()
+            (Vec::new(), 0)
         };
+        let (points, max_level) = points;
         let wall = WallStore {
             rho: vec![rho0; points.len()],
             sigma: points.iter().map(|p| geostatic(p.z)).collect(),
-            mass: points.iter().map(|p| rho0 * p.volume).collect(),
+            mass: vec![0.0; points.len()],
             points,
+            max_level,
         };
         let cap = n_soil + wall.len();
         let mut p = Columns::with_capacity(cap);
@@ -534,9 +536,16 @@ impl SphSimulation {
                     z_top = z_top.max(x[2]);
                 }
             }
+            let (dx, max_level) = (self.dx, self.wall.max_level);
             for (k, pt) in self.wall.points.iter().enumerate() {
                 if pt.z < z_top + self.cutoff && pt.offset + gap_min < self.cutoff {
-                    self.active.push(k as u32);
+                    // The ring's refinement level now; its particles carry the volume of
+                    // their current arc spacing.
+                    let l = pt.level_at(r_w, dx, max_level);
+                    if pt.level <= l {
+                        self.wall.mass[k] = self.rho0 * pt.volume_at(r_w, dx, l);
+                        self.active.push(k as u32);
+                    }
                 }
             }
             for &w in &self.active {

@@ -68,7 +68,11 @@ pub struct WallStore {
     pub points: Vec<WallPoint>,
     pub rho: Vec<f64>,
     pub sigma: Vec<Sym>,
+    /// Mass of each active particle (its ring's current arc spacing × Δx² × ρ₀), set when
+    /// it is activated.
     pub mass: Vec<f64>,
+    /// Refinement levels of the rings (see `lattice::wall`).
+    pub max_level: u32,
 }
 
 impl WallStore {
