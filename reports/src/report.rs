@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use crate::error::ReportError;
 use crate::fit::power_law::{fit_power_law, PowerLawFit};
-use crate::fit::repose::{fit_repose, ReposeFit};
+use crate::fit::repose::{fit_run_repose, ReposeFit};
 use crate::records::{Method, Run};
 use crate::theory::{self, Prediction};
 
@@ -122,7 +122,7 @@ pub struct Report {
 
 fn run_report(run: &Run) -> Result<RunReport, ReportError> {
     let s = &run.summary;
-    let repose = fit_repose(&run.profile.r_over_r_i, &run.profile.h_over_r_i, &run.name)?;
+    let repose = fit_run_repose(run)?;
     let th = theory::predict(s.aspect_ratio, repose.angle_deg)?;
     Ok(RunReport {
         name: run.name.clone(),

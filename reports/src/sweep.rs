@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use crate::error::ReportError;
-use crate::fit::repose::fit_repose;
+use crate::fit::repose::fit_run_repose;
 use crate::records::{self, Method};
 
 /// One preset: its name (the run directory's name) and its scene TOML.
@@ -170,12 +170,10 @@ pub fn report_sweep(results: &[JobResult], out: &Path) -> Result<crate::Outputs,
             }
             _ => match records::load_run(&r.run_dir) {
                 // A deposit whose repose line cannot be fitted is noted, not fatal to the sweep.
-                Ok(run) => {
-                    match fit_repose(&run.profile.r_over_r_i, &run.profile.h_over_r_i, &run.name) {
-                        Ok(_) => runs.push(run),
-                        Err(e) => notes.push(format!("{} ({label}) left out: {e}", r.name)),
-                    }
-                }
+                Ok(run) => match fit_run_repose(&run) {
+                    Ok(_) => runs.push(run),
+                    Err(e) => notes.push(format!("{} ({label}) left out: {e}", r.name)),
+                },
                 Err(e) => notes.push(format!("{} ({label}) could not be read: {e}", r.name)),
             },
         }

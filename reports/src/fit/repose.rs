@@ -6,6 +6,12 @@
 //! whose height lies in [0.15, 0.85] h_max. This drops the flat top, the rounded crest and the
 //! thin toe, where the surface is not the repose slope. At least 4 bins are required.
 //!
+//! When the run's `summary.json` names the bins its own measurement used (`repose_window_m`,
+//! the rule of `talus_sims::observables::deposit`: inside the toe, 0.15–0.85 h_f and at least
+//! 1.5 particle spacings high, so a one-particle apron is left out), those bins are used
+//! instead ([`fit_repose_in`]), and at least 3 are required: the report and the run then fit
+//! the same surface.
+//!
 //! **Robust line.** h = c + b r minimises the Huber loss Σ ρ_δ(h_i − c − b r_i) with
 //! δ = 1.345 σ̂ (95 % efficiency for Gaussian noise; Huber 1981), σ̂ = 1.4826 MAD of the ordinary
 //! least-squares residuals, minimised with argmin's Nelder–Mead from the OLS line.
@@ -86,15 +92,53 @@ pub fn window(r: &[f64], h: &[f64]) -> (Vec<f64>, Vec<f64>) {
 
 /// Fit the repose line of the profile (r/r_i, h/r_i); `what` names the run in errors.
 pub fn fit_repose(r: &[f64], h: &[f64], what: &str) -> Result<ReposeFit, ReportError> {
+    fit_repose_in(r, h, None, what)
+}
+
+/// The repose line of a loaded run: over the bins of its own measurement when its summary
+/// names them (metres → r/r_i), else by the window rule.
+pub fn fit_run_repose(run: &crate::records::Run) -> Result<ReposeFit, ReportError> {
+    let s = &run.summary;
+    let given = s.repose_window_m.map(|(a, b)| (a / s.r_i_m, b / s.r_i_m));
+    fit_repose_in(
+        &run.profile.r_over_r_i,
+        &run.profile.h_over_r_i,
+        given,
+        &run.name,
+    )
+}
+
+/// [`fit_repose`] over the bins whose centres lie in `given` (r/r_i, inclusive), when given.
+pub fn fit_repose_in(
+    r: &[f64],
+    h: &[f64],
+    given: Option<(f64, f64)>,
+    what: &str,
+) -> Result<ReposeFit, ReportError> {
     let err = |why: String| ReportError::Fit {
         what: format!("repose angle of {what}"),
         why,
     };
-    let (x, y) = window(r, h);
+    let (x, y) = match given {
+        Some((lo, hi)) => {
+            let tol = 1e-9 * hi.abs().max(1.0);
+            r.iter()
+                .zip(h)
+                .filter(|&(&ri, &hi_)| hi_ > 0.0 && ri >= lo - tol && ri <= hi + tol)
+                .map(|(&ri, &hi_)| (ri, hi_))
+                .unzip()
+        }
+        None => window(r, h),
+    };
     let m = x.len();
-    if m < 4 {
+    let need = if given.is_some() { 3 } else { 4 };
+    if m < need {
         return Err(err(format!(
-            "only {m} profile bins lie on the slope (window {WINDOW_LOW}–{WINDOW_HIGH} h_max outward of the crest); at least 4 are needed — use finer profile bins"
+            "only {m} profile bins lie on the slope (window {}); at least {need} are needed — use finer profile bins",
+            match given {
+                Some((lo, hi)) => format!("r/r_i {lo:.3}–{hi:.3} from summary.json"),
+                None => format!("{WINDOW_LOW}–{WINDOW_HIGH} h_max outward of the crest"),
+            }
         )));
     }
     let (c0, b0) = ols_line(&x, &y);

@@ -59,6 +59,10 @@ pub struct Summary {
     /// SPH only: ε_peq threshold (as written, e.g. "0.1") → r_n / r_i.
     #[serde(default)]
     pub nondeformed_radius_ratio: Option<BTreeMap<String, f64>>,
+    /// First and last bin centre [m] of the simulation's own repose fit, when written (the
+    /// report fits over the same bins).
+    #[serde(default)]
+    pub repose_window_m: Option<(f64, f64)>,
     pub seed: u64,
     pub threads: u64,
     pub talus_version: String,

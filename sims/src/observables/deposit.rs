@@ -60,7 +60,7 @@ impl Deposit {
     ///   up to [`TOE_MAX_GAP_BINS`] failing bins are bridged, a longer run ends the deposit.
     ///   r_f is the outer edge (r + half-size) of the outermost particle of the last deposit
     ///   bin. A few stray grains beyond the toe, or a sparse fringe, do not move it.
-    /// - **α_r**: least-squares line h = c₀ − r tan α_r through the bin centres (r) and
+    /// - **α_r**: robust (Huber) line h = c₀ − r tan α_r through the bin centres (r) and
     ///   heights of every non-empty bin inside r_f whose height lies in
     ///   [`REPOSE_WINDOW`]·h_f and above [`REPOSE_MIN_HEIGHT_SPACINGS`] spacings: this leaves
     ///   out the flat top or tip, the thin toe and a one-particle apron.
@@ -81,7 +81,7 @@ impl Deposit {
                 hi,
             });
         }
-        let (c0, c1) = least_squares_line(&bins);
+        let (c0, c1) = huber_line(&bins);
         let rms = (bins
             .iter()
             .map(|&(r, h)| (h - c0 - c1 * r).powi(2))
@@ -142,6 +142,59 @@ fn toe(profile: &Profile) -> Option<f64> {
         }
     }
     last.map(|k| profile.r_out_m[k])
+}
+
+/// Huber tuning constant, in multiples of the residuals' robust scale (95 % efficiency for
+/// Gaussian noise; Huber 1981) — the same line as the reports' fit (`talus_reports::fit`).
+pub const HUBER_K: f64 = 1.345;
+
+/// Robust line h = c₀ + c₁ r: the minimiser of Σ ρ_δ(h − c₀ − c₁ r) with Huber's ρ_δ,
+/// δ = [`HUBER_K`]·1.4826·MAD of the ordinary least-squares residuals, by iteratively
+/// reweighted least squares (weights min(1, δ/|e|)) from the ordinary line. A bin whose top
+/// particle is missing (a dip of one particle in the surface) then pulls the line little.
+fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
+    let (mut c0, mut c1) = least_squares_line(points);
+    let mut abs: Vec<f64> = points
+        .iter()
+        .map(|&(r, h)| (h - c0 - c1 * r).abs())
+        .collect();
+    abs.sort_by(f64::total_cmp);
+    let mid = abs.len() / 2;
+    let mad = if abs.len() % 2 == 1 {
+        abs[mid]
+    } else {
+        0.5 * (abs[mid - 1] + abs[mid])
+    };
+    let delta = HUBER_K * 1.4826 * mad;
+    if delta <= 0.0 {
+        return (c0, c1);
+    }
+    for _ in 0..200 {
+        let w = |r: f64, h: f64| (delta / (h - c0 - c1 * r).abs()).min(1.0);
+        let (mut sw, mut sr, mut sh) = (0.0, 0.0, 0.0);
+        for &(r, h) in points {
+            let wi = w(r, h);
+            sw += wi;
+            sr += wi * r;
+            sh += wi * h;
+        }
+        let (r_mean, h_mean) = (sr / sw, sh / sw);
+        let (mut srr, mut srh) = (0.0, 0.0);
+        for &(r, h) in points {
+            let wi = w(r, h);
+            srr += wi * (r - r_mean) * (r - r_mean);
+            srh += wi * (r - r_mean) * (h - h_mean);
+        }
+        let n1 = if srr > 0.0 { srh / srr } else { c1 };
+        let n0 = h_mean - n1 * r_mean;
+        let done = (n1 - c1).abs() <= 1e-14 * (1.0 + c1.abs())
+            && (n0 - c0).abs() <= 1e-14 * (1.0 + c0.abs());
+        (c0, c1) = (n0, n1);
+        if done {
+            break;
+        }
+    }
+    (c0, c1)
 }
 
 /// Ordinary least squares h = c₀ + c₁ r over (r, h) pairs, centred for conditioning.
@@ -285,6 +338,28 @@ mod tests {
             (d.repose_angle_deg - 25.0).abs() < 5.0,
             "α = {}",
             d.repose_angle_deg
+        );
+    }
+
+    /// One bin missing its top particle: the Huber line stays within 1° of the other nine
+    /// bins' slope and tilts less than a third as much as ordinary least squares.
+    #[test]
+    fn a_one_particle_dip_barely_moves_the_robust_line() {
+        let t = 25f64.to_radians().tan();
+        let mut pts: Vec<(f64, f64)> = (0..10)
+            .map(|k| {
+                let r = 0.01 * k as f64;
+                (r, 0.1 - t * r)
+            })
+            .collect();
+        pts[1].1 -= 0.012;
+        let ols = (-least_squares_line(&pts).1).atan().to_degrees();
+        let rob = (-huber_line(&pts).1).atan().to_degrees();
+        assert!((ols - 25.0).abs() > 2.0, "OLS {ols}");
+        assert!((rob - 25.0).abs() < 1.0, "Huber {rob}");
+        assert!(
+            (rob - 25.0).abs() < (ols - 25.0).abs() / 3.0,
+            "Huber {rob}, OLS {ols}"
         );
     }
 

@@ -16,8 +16,8 @@ pub mod nondeformed;
 pub mod probes;
 pub mod profile;
 
-#[cfg(test)]
-pub(crate) mod synthetic;
+#[cfg(any(test, feature = "test-support"))]
+pub mod synthetic;
 
 pub use deposit::{Deposit, DepositError};
 pub use energy::{d_over_cbrt_v, dissipated_energy_ratio};

@@ -1,0 +1,48 @@
+//! The run's repose angle (talus_sims::observables, Huber by reweighted least squares) and the
+//! report's (talus_reports::fit, Huber by Nelder–Mead) are two implementations of one
+//! definition: over the same bins they must agree.
+
+use talus_reports::fit::repose::fit_repose_in;
+use talus_sims::observables::synthetic::cone_lattice;
+use talus_sims::observables::{deposit_profile, Deposit};
+
+#[test]
+fn run_and_report_fit_the_same_repose_angle() {
+    // A lattice cone (Δx = 5 mm, tip 0.1 m, 25°) with the top particle of every column in
+    // 0.10 m ≤ r < 0.105 m removed: a surface dip, where the fits' robustness matters.
+    let (dx, r_i) = (0.005, 0.05);
+    let t = 25f64.to_radians().tan();
+    let mut p = cone_lattice(dx, 0.1, t, 0.1, 0.0, 1);
+    let keep: Vec<bool> = p
+        .position
+        .iter()
+        .map(|x| {
+            let r = x[0].hypot(x[1]);
+            !((0.1..0.105).contains(&r) && x[2] + 1.5 * dx > 0.1 - r * t)
+        })
+        .collect();
+    let mut k = keep.iter();
+    p.position.retain(|_| *k.next().unwrap());
+    p.velocity.truncate(p.position.len());
+    p.mass.truncate(p.position.len());
+    let profile = deposit_profile(&p.view(), r_i, dx);
+    let run = Deposit::from_profile(&profile).unwrap();
+    let r: Vec<f64> = (0..profile.len())
+        .map(|k| profile.r_centre(k) / r_i)
+        .collect();
+    let h: Vec<f64> = profile.h_m.iter().map(|v| v / r_i).collect();
+    let window = (run.window.0 / r_i, run.window.1 / r_i);
+    let report = fit_repose_in(&r, &h, Some(window), "cone").unwrap();
+    assert_eq!(report.points, run.fit_bins);
+    assert!(
+        (report.angle_deg - run.repose_angle_deg).abs() < 0.05,
+        "report {} vs run {}",
+        report.angle_deg,
+        run.repose_angle_deg
+    );
+    assert!(
+        (run.repose_angle_deg - 25.0).abs() < 1.5,
+        "{}",
+        run.repose_angle_deg
+    );
+}
