@@ -117,6 +117,8 @@ pub struct HalfPairs {
     in_offsets: Vec<u32>,
     /// (entry index, i) of each incoming pair.
     incoming: Vec<(u32, u32)>,
+    /// Fill cursor of the transposition (kept to reuse its allocation).
+    fill: Vec<u32>,
 }
 
 impl HalfPairs {
@@ -138,11 +140,12 @@ impl HalfPairs {
         }
         self.incoming.clear();
         self.incoming.resize(nl.entries(), (0, 0));
-        let mut fill: Vec<u32> = self.in_offsets[..n].to_vec();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.in_offsets[..n]);
         let off = nl.offsets();
         for i in 0..nl.len() {
             for (e, &j) in (off[i]..off[i + 1]).zip(nl.of(i)) {
-                let f = &mut fill[j as usize];
+                let f = &mut self.fill[j as usize];
                 self.incoming[*f as usize] = (e, i as u32);
                 *f += 1;
             }
