@@ -115,3 +115,16 @@ pub struct BenchResult {
     pub particle_steps_per_second: f64,
     pub threads: usize,
 }
+
+pub use crate::output::checkpoint::{CheckpointError, CheckpointReader, CheckpointWriter};
+
+/// A solver whose complete state can be saved and restored, so that a resumed run is
+/// bitwise the uninterrupted one (`talus run --resume`). `load_state` is called on a solver
+/// freshly built from the same scene; it overwrites every evolving field (and rebuilds
+/// neighbour lists from the positions they were last built at, so they match exactly).
+pub trait Checkpoint {
+    /// Append the state to `w`.
+    fn save_state(&self, w: &mut CheckpointWriter);
+    /// Restore the state `save_state` wrote; an error when it does not fit this scene.
+    fn load_state(&mut self, r: &mut CheckpointReader<'_>) -> Result<(), CheckpointError>;
+}

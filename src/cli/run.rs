@@ -1,13 +1,20 @@
 //! `talus run SCENE.toml --out DIR [--set k=v]... [--threads N] [--quiet]`: run a scene and
-//! write its run directory (docs/run-directory.md).
+//! write its run directory (docs/run-directory.md); `talus run --resume DIR`: continue an
+//! interrupted or killed run from its newest valid checkpoint.
+//!
+//! Ctrl-C (SIGINT) or SIGTERM: the run stops at the end of its current step, writes a
+//! checkpoint, sets status "interrupted" and exits with code 130, saying how to resume; a
+//! second Ctrl-C exits at once (the last checkpoint stays).
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use talus_sims::dem::{DemScene, DemSimulation};
 use talus_sims::output::Summary;
-use talus_sims::runner::{run_scene, RunOptions};
+use talus_sims::runner::{resume_scene, run_scene, RunError, RunOptions};
 use talus_sims::scene::{Method, SceneSource, SceneSpec};
-use talus_sims::sim::{SetupError, SetupOptions, Simulation};
+use talus_sims::sim::{Checkpoint, SetupError, SetupOptions, Simulation};
 use talus_sims::sph::{SphScene, SphSimulation};
 
 use super::CliResult;
@@ -15,14 +22,19 @@ use super::CliResult;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The scene file (TOML).
-    pub scene: PathBuf,
+    #[arg(required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
     /// The run directory to write (created if needed; its files are replaced).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "resume")]
+    pub out: Option<PathBuf>,
     /// Override a scene value by its dotted path, e.g. `--set material.friction_deg=25`
     /// (repeatable; the value is TOML, else a string). Validated like the file.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Continue the run in DIR (its scene.toml, its newest valid checkpoint); the result
+    /// is bitwise that of the uninterrupted run.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scene", "out", "sets"])]
+    pub resume: Option<PathBuf>,
     /// Worker threads (0: all cores). Results are bitwise identical for any count.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -31,14 +43,51 @@ pub struct Args {
     pub quiet: bool,
 }
 
+/// Exit code of a run stopped by SIGINT/SIGTERM (128 + SIGINT, the shell convention).
+const EXIT_INTERRUPTED: i32 = 130;
+
 pub fn main(args: Args) -> CliResult {
-    let source = SceneSource::read(&args.scene, &args.sets)?;
+    let (scene_path, out, sets) = match &args.resume {
+        Some(dir) => (dir.join("scene.toml"), dir.clone(), Vec::new()),
+        None => match (&args.scene, &args.out) {
+            (Some(s), Some(o)) => (s.clone(), o.clone(), args.sets.clone()),
+            _ => return Err("give SCENE and --out DIR, or --resume DIR".into()),
+        },
+    };
+    if args.resume.is_some() && !scene_path.is_file() {
+        return Err(format!(
+            "cannot resume {}: no scene.toml there (not a talus run directory)",
+            out.display()
+        )
+        .into());
+    }
+    let source = SceneSource::read(&scene_path, &sets)?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    install_interrupt_handler(&interrupt)?;
     let opts = RunOptions {
         threads: args.threads,
         quiet: args.quiet,
-        scene_name: file_stem(&args.scene),
+        // A resumed run takes its name from the checkpoint.
+        scene_name: args.scene.as_deref().map(file_stem).unwrap_or_default(),
+        interrupt: Some(interrupt),
     };
-    let summary = dispatch(source.method()?, &source, &args.out, &opts)?;
+    let result = dispatch(
+        source.method()?,
+        &source,
+        &out,
+        &opts,
+        args.resume.is_some(),
+    );
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            if let Some(RunError::Interrupted { .. }) = e.downcast_ref::<RunError>() {
+                eprintln!("{e}");
+                std::process::exit(EXIT_INTERRUPTED);
+            }
+            return Err(e);
+        }
+    };
     println!(
         "{}: complete after {} steps, t_f = {:.4} s: h_f/r_i = {:.4}, (r_f - r_i)/r_i = {:.4}, \
          repose angle = {:.2} deg, dE/E_Pi = {:.4} -> {}",
@@ -49,8 +98,21 @@ pub fn main(args: Args) -> CliResult {
         summary.runout_ratio,
         summary.repose_angle_deg,
         summary.dissipated_energy_ratio,
-        args.out.display()
+        out.display()
     );
+    Ok(())
+}
+
+/// SIGINT and SIGTERM set `flag` (the runner checkpoints and stops); a second one while
+/// the flag is set exits at once. signal-hook rather than ctrlc: it sets an atomic flag
+/// from the handler itself (async-signal-safe, no extra thread) and covers SIGTERM, which
+/// batch schedulers send before killing a job.
+fn install_interrupt_handler(flag: &Arc<AtomicBool>) -> Result<(), std::io::Error> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, EXIT_INTERRUPTED, flag.clone())?;
+        signal_hook::flag::register(sig, flag.clone())?;
+    }
     Ok(())
 }
 
@@ -60,27 +122,35 @@ fn dispatch(
     source: &SceneSource,
     out: &Path,
     opts: &RunOptions,
+    resume: bool,
 ) -> Result<Summary, Box<dyn std::error::Error>> {
     let setup = SetupOptions::default();
-    match method {
-        Method::Sph => run_as(source, out, opts, |s: &SphScene| {
+    match (method, resume) {
+        (Method::Sph, false) => run_as(source, out, opts, false, |s: &SphScene| {
             SphSimulation::new(s, &setup)
         }),
-        Method::Dem => run_as(source, out, opts, |s: &DemScene| {
+        // Settling is overwritten by the checkpoint: skip it.
+        (Method::Sph, true) => run_as(source, out, opts, true, SphSimulation::for_resume),
+        (Method::Dem, _) => run_as(source, out, opts, resume, |s: &DemScene| {
             DemSimulation::new(s, &setup)
         }),
     }
 }
 
-/// Type, validate and run `source` as scene type `S` with solver `M`.
-fn run_as<S: SceneSpec, M: Simulation>(
+/// Type, validate and run (or resume) `source` as scene type `S` with solver `M`.
+fn run_as<S: SceneSpec, M: Simulation + Checkpoint>(
     source: &SceneSource,
     out: &Path,
     opts: &RunOptions,
+    resume: bool,
     build: impl FnOnce(&S) -> Result<M, SetupError> + Send,
 ) -> Result<Summary, Box<dyn std::error::Error>> {
     let scene: S = source.scene()?;
-    Ok(run_scene(&scene, build, out, opts)?)
+    Ok(if resume {
+        resume_scene(&scene, build, out, opts)?
+    } else {
+        run_scene(&scene, build, out, opts)?
+    })
 }
 
 pub(crate) fn file_stem(path: &Path) -> String {

@@ -50,6 +50,11 @@ impl PairList {
         self.pair_i.len()
     }
 
+    /// The positions of the last build (checkpoints rebuild the list from them).
+    pub fn x_ref(&self) -> &[V3] {
+        &self.x_ref
+    }
+
     pub fn is_empty(&self) -> bool {
         self.pair_i.is_empty()
     }

@@ -11,6 +11,9 @@ use crate::sim::{
     Energies, Field, ParticleView, PhysicsError, Progress, SetupError, SetupOptions, Simulation,
 };
 
+#[path = "checkpoint.rs"]
+mod checkpoint;
+
 /// What the setup produced (for `summary.json` and logs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PackingReport {

@@ -42,7 +42,7 @@ pub struct Solver {
     pub dt: f64,
     pub time: f64,
     pub step: u64,
-    wall_hist: Vec<[V3; 2]>,
+    pub(crate) wall_hist: Vec<[V3; 2]>,
     flags: Vec<u8>,
     /// Wall statistics of the last force evaluation.
     pub stats: WallStats,

@@ -4,6 +4,7 @@
 //! ([`csv::history_csv`], [`csv::profile_csv`], [`vtu::vtu_text`], [`vtu::pvd_text`]).
 
 pub mod atomic;
+pub mod checkpoint;
 pub mod csv;
 pub mod number;
 pub mod status;
@@ -90,6 +91,57 @@ impl RunDir {
         let name = format!("frames/frame_{:05}.vtu", self.frames.len());
         self.write(&name, vtu::vtu_text(view, t_s).as_bytes())?;
         self.frames.push((t_s, name));
+        Ok(())
+    }
+
+    /// Simulated times of the frames written so far (what a checkpoint records).
+    pub fn frame_times(&self) -> Vec<f64> {
+        self.frames.iter().map(|(t, _)| *t).collect()
+    }
+
+    /// After a resume: the frames written before the checkpoint, by time (their files,
+    /// `frames/frame_NNNNN.vtu` in order, are on disk already).
+    pub fn restore_frames(&mut self, times: &[f64]) {
+        self.frames = times
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| (t, format!("frames/frame_{k:05}.vtu")))
+            .collect();
+    }
+
+    /// Write `bytes` as the checkpoint at `step` (atomically), then delete all but the
+    /// newest `keep` checkpoints. The older ones are removed only after the new one is
+    /// safely on disk, so a failed write (full disk, unwritable directory) loses none.
+    pub fn write_checkpoint(
+        &self,
+        step: u64,
+        bytes: &[u8],
+        keep: usize,
+    ) -> Result<PathBuf, OutputError> {
+        let dir = checkpoint::checkpoint_dir(&self.root);
+        std::fs::create_dir_all(&dir).map_err(|source| OutputError {
+            path: dir.clone(),
+            source,
+        })?;
+        let path = checkpoint::checkpoint_path(&self.root, step);
+        write_atomic(&path, bytes).map_err(|source| OutputError {
+            path: path.clone(),
+            source,
+        })?;
+        for (_, old) in checkpoint::list_checkpoints(&self.root)
+            .into_iter()
+            .skip(keep)
+        {
+            let _ = std::fs::remove_file(old);
+        }
+        Ok(path)
+    }
+
+    /// A fresh run: remove the checkpoints a previous run left in this directory.
+    pub fn clear_checkpoints(&self) -> Result<(), OutputError> {
+        for (_, old) in checkpoint::list_checkpoints(&self.root) {
+            std::fs::remove_file(&old).map_err(|source| OutputError { path: old, source })?;
+        }
         Ok(())
     }
 

@@ -9,6 +9,8 @@ pub enum RunState {
     Running,
     Complete,
     Failed,
+    /// Stopped by SIGINT/SIGTERM after writing a checkpoint: `talus run --resume DIR`.
+    Interrupted,
 }
 
 /// One `status.json`.

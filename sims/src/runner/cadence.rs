@@ -2,7 +2,7 @@
 
 /// Fires at t = k·interval, k = 0, 1, …, at the first step whose time reaches each
 /// (one firing per step, however many instants the step jumped over), at most `limit` times.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cadence {
     interval_s: f64,
     next_s: f64,
@@ -43,6 +43,25 @@ impl Cadence {
             f64::INFINITY
         };
         true
+    }
+}
+
+/// Checkpoints store a cadence exactly (interval, next instant, count, limit).
+impl crate::output::checkpoint::Le for Cadence {
+    const SIZE: usize = 32;
+    fn put(&self, out: &mut Vec<u8>) {
+        self.interval_s.put(out);
+        self.next_s.put(out);
+        self.fired.put(out);
+        self.limit.put(out);
+    }
+    fn get(b: &[u8]) -> Self {
+        Self {
+            interval_s: f64::get(b),
+            next_s: f64::get(&b[8..]),
+            fired: u64::get(&b[16..]),
+            limit: u64::get(&b[24..]),
+        }
     }
 }
 

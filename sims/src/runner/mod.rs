@@ -6,5 +6,5 @@ pub mod progress;
 pub mod run;
 pub mod stop;
 
-pub use run::{run_scene, RunError, RunOptions};
+pub use run::{resume_scene, run_scene, RunError, RunOptions, CHECKPOINTS_KEPT, DT_FLOOR_FRACTION};
 pub use stop::{run_to_completion, RunOutcome, StopReason, StopRule};

@@ -1,9 +1,13 @@
 //! `run_scene`: build a solver from a scene, run it to the §3.1 stop inside a rayon pool
-//! of the requested size, and write the run directory (docs/run-directory.md).
+//! of the requested size, and write the run directory (docs/run-directory.md);
+//! `resume_scene`: continue such a run from its newest valid checkpoint, bitwise as if it
+//! had never stopped.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use super::cadence::Cadence;
 use super::progress::Reporter;
@@ -12,13 +16,26 @@ use crate::observables::{
     d_over_cbrt_v, deposit_profile, dissipated_energy_ratio, h_center, h_wall, nondeformed_radius,
     Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
 };
+use crate::output::checkpoint::{
+    fnv1a64, list_checkpoints, CheckpointError, CheckpointReader, CheckpointWriter,
+};
 use crate::output::{HistoryRow, OutputError, RunDir, RunState, Status, Summary};
 use crate::scene::{SceneSpec, WallMotion};
-use crate::sim::{PhysicsError, SetupError, Simulation};
+use crate::sim::{Checkpoint, PhysicsError, SetupError, Simulation};
 
 /// Frames and history rows continue at their cadence past the estimated t_f, up to this
 /// many times the requested count.
 const OVERRUN_FACTOR: u64 = 4;
+
+/// Checkpoints kept in `checkpoints/`: the newest two, so a corrupt newest one still
+/// leaves one to resume from.
+pub const CHECKPOINTS_KEPT: usize = 2;
+
+/// The time-step floor: a step shorter than this fraction of the initial time step
+/// (`talus check`'s `dt_seconds`: SPH Eqs. 16–18 at rest, DEM the fixed step) means the
+/// solution has collapsed (a particle crushed or accelerating without bound), and the run
+/// stops with a physics failure instead of crawling on for ever.
+pub const DT_FLOOR_FRACTION: f64 = 1e-3;
 
 /// Run-time options (they never change the bits of the result).
 #[derive(Debug, Clone, Default)]
@@ -29,6 +46,9 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Scene name when `[scene] name` is absent (the CLI passes the file stem).
     pub scene_name: String,
+    /// Set (by a SIGINT/SIGTERM handler) to stop at the next step with a checkpoint and
+    /// status "interrupted".
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// Why a run did not complete. Every variant has already been recorded in `status.json`
@@ -39,7 +59,9 @@ pub enum RunError {
     Output(#[from] OutputError),
     #[error("setup failed: {0}")]
     Setup(#[from] SetupError),
-    #[error("physics failed at {0}; the last good frame is kept in the run directory")]
+    #[error(
+        "physics failed at {0}; the last good frame and checkpoint are kept in the run directory"
+    )]
     Physics(#[from] PhysicsError),
     #[error("the run ended at step {step}, t = {t_s} s, without reaching the stop rule: {}", .reason.describe())]
     Incomplete {
@@ -51,6 +73,22 @@ pub enum RunError {
     Deposit(#[from] DepositError),
     #[error("cannot start {threads} worker threads: {message}")]
     Threads { threads: usize, message: String },
+    #[error("{source}; the earlier checkpoints in {} are kept: once it is writable, resume with: talus run --resume {}", .dir.join("checkpoints").display(), .dir.display())]
+    CheckpointWrite {
+        dir: PathBuf,
+        #[source]
+        source: OutputError,
+    },
+    #[error("interrupted at step {step}, t = {t_s} s; checkpoint written; resume with: talus run --resume {}", .dir.display())]
+    Interrupted { step: u64, t_s: f64, dir: PathBuf },
+    #[error("cannot resume {}: {why}", .dir.display())]
+    Resume { dir: PathBuf, why: String },
+    #[error("cannot resume from {}: {source}", .path.display())]
+    Checkpoint {
+        path: PathBuf,
+        #[source]
+        source: CheckpointError,
+    },
 }
 
 /// Build the solver with `build`, run it to the stop and write `out_dir`.
@@ -58,8 +96,10 @@ pub enum RunError {
 /// Order of writes: `status.json` ("running") and `scene.toml` first; frames at the
 /// scene's `[output] frames` evenly spaced in t over the estimated t_f
 /// (`estimate().estimated_steps × dt`), continuing at that cadence if the run is longer,
-/// and always a final frame at the stop; `history.csv` rewritten at every frame; at the
-/// stop `profile.csv`, `frames.pvd` (t_n with the real t_f), `summary.json`, and last
+/// and always a final frame at the stop; `history.csv` rewritten at every frame;
+/// checkpoints every `[output] checkpoint_interval_s` of wall-clock time (and every
+/// `checkpoint_every_steps` steps), on an interrupt and at the stop; at the stop
+/// `profile.csv`, `frames.pvd` (t_n with the real t_f), `summary.json`, and last
 /// `status.json` "complete". Any failure writes `status.json` "failed" with the reason.
 pub fn run_scene<S, M>(
     scene: &S,
@@ -69,13 +109,107 @@ pub fn run_scene<S, M>(
 ) -> Result<Summary, RunError>
 where
     S: SceneSpec,
-    M: Simulation,
+    M: Simulation + Checkpoint,
 {
     let dir = RunDir::create(out_dir)?;
+    dir.clear_checkpoints()?;
     dir.write_status(&Status::new(RunState::Running, "running", 0, 0.0))?;
-    let scene_text =
-        toml::to_string(scene).unwrap_or_else(|e| format!("# scene not serialisable: {e}\n"));
-    dir.write_scene(&scene_text)?;
+    dir.write_scene(&scene_text(scene))?;
+    in_pool(scene, dir, opts, build, None)
+}
+
+/// Continue the run in `dir` (written by [`run_scene`] for this `scene`, which the caller
+/// reads from `dir/scene.toml`) from its newest valid checkpoint. A checkpoint that fails
+/// its checks is reported on stderr, renamed `*.ckpt.corrupt` and the next older one is
+/// tried. Refused when the run is complete or no checkpoint is valid. `build` may skip
+/// work the checkpoint overwrites (SPH: `SphSimulation::for_resume` skips settling).
+pub fn resume_scene<S, M>(
+    scene: &S,
+    build: impl FnOnce(&S) -> Result<M, SetupError> + Send,
+    dir: &Path,
+    opts: &RunOptions,
+) -> Result<Summary, RunError>
+where
+    S: SceneSpec,
+    M: Simulation + Checkpoint,
+{
+    let refuse = |why: String| RunError::Resume {
+        dir: dir.to_path_buf(),
+        why,
+    };
+    let status = std::fs::read_to_string(dir.join("status.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    if status.as_ref().is_some_and(|s| s["status"] == "complete") {
+        return Err(refuse(
+            "the run is complete (status.json); there is nothing to resume".into(),
+        ));
+    }
+    let hash = fnv1a64(scene_text(scene).as_bytes());
+    let mut skipped = Vec::new();
+    let mut chosen = None;
+    for (_, path) in list_checkpoints(dir) {
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) => {
+                skipped.push(format!("{}: {e}", path.display()));
+                continue;
+            }
+        };
+        match CheckpointReader::open(&bytes, hash) {
+            Ok(_) => {
+                chosen = Some((path, bytes));
+                break;
+            }
+            Err(e) => {
+                let aside = path.with_extension("ckpt.corrupt");
+                let _ = std::fs::rename(&path, &aside);
+                eprintln!(
+                    "warning: skipping checkpoint {}: {e} (moved to {})",
+                    path.display(),
+                    aside.display()
+                );
+                skipped.push(format!("{}: {e}", path.display()));
+            }
+        }
+    }
+    let Some((path, bytes)) = chosen else {
+        let why = if skipped.is_empty() {
+            format!(
+                "no checkpoint in {} (the run stopped before its first one)",
+                dir.join("checkpoints").display()
+            )
+        } else {
+            format!("no valid checkpoint: {}", skipped.join("; "))
+        };
+        return Err(refuse(why));
+    };
+    if !opts.quiet {
+        eprintln!("resuming from {}", path.display());
+    }
+    let rundir = RunDir::create(dir)?;
+    rundir.write_status(&Status::new(RunState::Running, "running (resumed)", 0, 0.0))?;
+    in_pool(scene, rundir, opts, build, Some((path, bytes)))
+}
+
+/// The scene as run, as TOML: stored as scene.toml, and hashed into every checkpoint.
+fn scene_text<S: SceneSpec>(scene: &S) -> String {
+    toml::to_string(scene).unwrap_or_else(|e| format!("# scene not serialisable: {e}\n"))
+}
+
+/// Run inside a rayon pool of the requested size; record any failure in status.json.
+fn in_pool<S, M>(
+    scene: &S,
+    dir: RunDir,
+    opts: &RunOptions,
+    build: impl FnOnce(&S) -> Result<M, SetupError> + Send,
+    resume: Option<(PathBuf, Vec<u8>)>,
+) -> Result<Summary, RunError>
+where
+    S: SceneSpec,
+    M: Simulation + Checkpoint,
+{
+    let out_dir = dir.root().to_path_buf();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads)
         .build()
@@ -85,12 +219,11 @@ where
         });
     let result = pool.and_then(|pool| {
         let threads = pool.current_num_threads();
-        pool.install(|| Run::new(scene, dir, opts, threads).and_then(|run| run.go(build)))
+        pool.install(|| Run::new(scene, dir, opts, threads).and_then(|run| run.go(build, resume)))
     });
     if let Err(e) = &result {
-        let status = failed_status(e);
         // Best effort: when even this cannot be written, the error itself says why.
-        let _ = write_status_at(out_dir, &status);
+        let _ = write_status_at(&out_dir, &failed_status(e));
     }
     result
 }
@@ -104,6 +237,11 @@ fn failed_status(e: &RunError) -> Status {
             s.quantity = Some(p.quantity.to_string());
         }
         RunError::Incomplete { step, t_s, .. } => {
+            s.step = *step;
+            s.t_s = *t_s;
+        }
+        RunError::Interrupted { step, t_s, .. } => {
+            s.status = RunState::Interrupted;
             s.step = *step;
             s.t_s = *t_s;
         }
@@ -129,6 +267,18 @@ struct Run<'a, S: SceneSpec> {
     t_f_est_s: f64,
     rows: Vec<HistoryRow>,
     dt_samples: Vec<f64>,
+    scene_hash: u64,
+    /// Wall-clock seconds spent before this process (a resumed run).
+    wall_before_s: f64,
+    /// `[scene] name`, else the name the run started with (kept across a resume).
+    scene_name: String,
+}
+
+/// The runner's own evolving state at the top of a loop iteration (with the solver's, what
+/// a checkpoint holds).
+struct Cadences {
+    frames: Cadence,
+    probes: Cadence,
 }
 
 impl<'a, S: SceneSpec> Run<'a, S> {
@@ -153,36 +303,94 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             threads,
             rows: Vec::with_capacity(scene.output().history_rows as usize + 2),
             dt_samples: Vec::new(),
+            scene_hash: fnv1a64(scene_text(scene).as_bytes()),
+            wall_before_s: 0.0,
+            scene_name: scene
+                .header()
+                .name
+                .clone()
+                .unwrap_or_else(|| opts.scene_name.clone()),
         })
     }
 
-    fn go<M: Simulation>(
+    fn go<M: Simulation + Checkpoint>(
         mut self,
         build: impl FnOnce(&S) -> Result<M, SetupError>,
+        resume: Option<(PathBuf, Vec<u8>)>,
     ) -> Result<Summary, RunError> {
         let started = Instant::now();
         let mut sim = build(self.scene)?;
-        let e_pi = sim.energies().potential_j;
         let out = self.scene.output();
         // Frames at k·t_f,est/(N − 1), k = 0, 1, …; the one at t_n = 1 is the stop's own frame.
-        let mut frames = Cadence::new(
-            out.frames as u64,
-            self.t_f_est_s,
-            OVERRUN_FACTOR * out.frames as u64,
-        );
-        let mut probes = Cadence::new(
-            out.history_rows as u64,
-            self.t_f_est_s,
-            OVERRUN_FACTOR * out.history_rows as u64,
-        );
+        let mut c = Cadences {
+            frames: Cadence::new(
+                out.frames as u64,
+                self.t_f_est_s,
+                OVERRUN_FACTOR * out.frames as u64,
+            ),
+            probes: Cadence::new(
+                out.history_rows as u64,
+                self.t_f_est_s,
+                OVERRUN_FACTOR * out.history_rows as u64,
+            ),
+        };
+        let mut e_pi = sim.energies().potential_j;
+        let mut resumed_at = None;
+        if let Some((path, bytes)) = &resume {
+            let err = |source| RunError::Checkpoint {
+                path: path.clone(),
+                source,
+            };
+            let mut r = CheckpointReader::open(bytes, self.scene_hash).map_err(err)?;
+            e_pi = self.load_runner(&mut r, &mut c).map_err(err)?;
+            sim.load_state(&mut r).map_err(err)?;
+            if r.remaining() != 0 {
+                return Err(err(CheckpointError::Truncated(format!(
+                    "{} bytes left unread",
+                    r.remaining()
+                ))));
+            }
+            resumed_at = Some(sim.progress().step);
+        }
         let mut reporter = Reporter::new(self.opts.quiet, self.t_f_est_s);
         // The rest test costs a pass over the particles (energies, wall contact): made every
         // `check_every` steps, at most ~20 000 times over the estimated run, so t_f is
         // resolved to 1/20 000 of it; the limits are tested every step.
         let check_every = (self.scene.estimate().estimated_steps / 20_000).max(1);
-        let reason = loop {
+        let dt_floor = DT_FLOOR_FRACTION * self.scene.estimate().dt_seconds;
+        let interval = (out.checkpoint_interval_s > 0.0)
+            .then(|| Duration::from_secs_f64(out.checkpoint_interval_s));
+        let mut last_checkpoint = Instant::now();
+        let interrupted = || {
+            self.opts
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::Relaxed))
+        };
+        let (reason, top) = loop {
             let p = sim.progress();
-            if probes.due(p.time_s) {
+            // Checkpoints are taken here, before anything of this iteration, so a resumed
+            // run re-enters the loop exactly where the checkpoint left it.
+            if interrupted() {
+                let (step, t_s) = (p.step, p.time_s);
+                reporter.finish(&format!("interrupted at step {step}"));
+                self.checkpoint(&sim, &c, e_pi, started)?;
+                return Err(RunError::Interrupted {
+                    step,
+                    t_s,
+                    dir: self.dir.root().to_path_buf(),
+                });
+            }
+            let by_steps = out
+                .checkpoint_every_steps
+                .is_some_and(|n| p.step > 0 && p.step % n == 0);
+            let by_clock = interval.is_some_and(|i| last_checkpoint.elapsed() >= i);
+            if (by_steps || by_clock) && resumed_at != Some(p.step) {
+                self.checkpoint(&sim, &c, e_pi, started)?;
+                last_checkpoint = Instant::now();
+            }
+            let top = (c.probes, self.rows.len(), self.dt_samples.len());
+            if c.probes.due(p.time_s) {
                 self.probe(&sim);
             }
             // Contact first: while the wall touches the soil the energies are not needed.
@@ -192,22 +400,41 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 self.rule.limit_reached(&p)
             };
             if let Some(reason) = stop {
-                break reason;
+                break (reason, top);
             }
-            if out.frames > 1 && frames.due(p.time_s) {
+            if out.frames > 1 && c.frames.due(p.time_s) {
                 self.frame(&sim)?;
             }
             reporter.update(&p, || {
                 let e = sim.energies();
                 (e.kinetic_j + e.kinetic_rot_j.unwrap_or(0.0)) / e_pi
             });
-            if let Err(err) = sim.step() {
+            let stepped = sim.step().and_then(|()| time_step_floor(&sim, dt_floor));
+            if let Err(err) = stepped {
                 reporter.finish(&format!("failed: {err}"));
                 self.dir.write_history(&self.rows)?;
                 self.dir.write_pvd(sim.progress().time_s)?;
                 return Err(err.into());
             }
         };
+        // The stop's checkpoint, as of the top of this last iteration (so that a run killed
+        // while writing its summary resumes to the same end).
+        {
+            let (probes_top, rows_top, dt_top) = top;
+            let c_top = Cadences {
+                frames: c.frames,
+                probes: probes_top,
+            };
+            let (rows_now, dt_now) = (
+                self.rows.split_off(rows_top),
+                self.dt_samples.split_off(dt_top),
+            );
+            if resumed_at != Some(sim.progress().step) {
+                self.checkpoint(&sim, &c_top, e_pi, started)?;
+            }
+            self.rows.extend(rows_now);
+            self.dt_samples.extend(dt_now);
+        }
         if self.rows.last().map(|r| r.step) != Some(sim.progress().step) {
             self.probe(&sim);
         }
@@ -231,7 +458,8 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 t_s: p.time_s,
             });
         }
-        let summary = self.summarise(&sim, e_pi, started.elapsed().as_secs_f64())?;
+        let wall_s = self.wall_before_s + started.elapsed().as_secs_f64();
+        let summary = self.summarise(&sim, e_pi, wall_s)?;
         self.dir.write_summary(&summary)?;
         let p = sim.progress();
         self.dir.write_status(&Status::new(
@@ -241,6 +469,58 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             p.time_s,
         ))?;
         Ok(summary)
+    }
+
+    /// Write a checkpoint of the solver and of the runner state `c` (with the rows and time
+    /// step samples recorded so far) and keep the newest [`CHECKPOINTS_KEPT`].
+    fn checkpoint<M: Simulation + Checkpoint>(
+        &self,
+        sim: &M,
+        c: &Cadences,
+        e_pi: f64,
+        started: Instant,
+    ) -> Result<(), RunError> {
+        let mut w = CheckpointWriter::new();
+        w.section("runner");
+        w.value(e_pi);
+        w.value(self.wall_before_s + started.elapsed().as_secs_f64());
+        w.value(c.frames);
+        w.value(c.probes);
+        w.array(&self.rows);
+        w.array(&self.dt_samples);
+        w.array(&self.dir.frame_times());
+        w.array(self.scene_name.as_bytes());
+        sim.save_state(&mut w);
+        let step = sim.progress().step;
+        let bytes = w.finish(self.scene_hash, step);
+        self.dir
+            .write_checkpoint(step, &bytes, CHECKPOINTS_KEPT)
+            .map_err(|source| RunError::CheckpointWrite {
+                dir: self.dir.root().to_path_buf(),
+                source,
+            })?;
+        Ok(())
+    }
+
+    /// Read back what [`checkpoint`](Self::checkpoint) wrote before the solver's state;
+    /// returns E_Pi.
+    fn load_runner(
+        &mut self,
+        r: &mut CheckpointReader<'_>,
+        c: &mut Cadences,
+    ) -> Result<f64, CheckpointError> {
+        r.section("runner")?;
+        let e_pi = r.value()?;
+        self.wall_before_s = r.value()?;
+        c.frames = r.value()?;
+        c.probes = r.value()?;
+        r.array_into(&mut self.rows)?;
+        r.array_into(&mut self.dt_samples)?;
+        let frames: Vec<f64> = r.array()?;
+        self.dir.restore_frames(&frames);
+        let name: Vec<u8> = r.array()?;
+        self.scene_name = String::from_utf8_lossy(&name).into_owned();
+        Ok(e_pi)
     }
 
     /// Record one history row (and a time-step sample).
@@ -305,10 +585,7 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let header = self.scene.header();
         Ok(Summary {
             method: header.method.as_str().to_string(),
-            scene: header
-                .name
-                .clone()
-                .unwrap_or_else(|| self.opts.scene_name.clone()),
+            scene: self.scene_name.clone(),
             status: "complete".into(),
             aspect_ratio: g.aspect_ratio,
             r_i_m: r_i,
@@ -351,4 +628,23 @@ fn median(xs: &mut [f64]) -> f64 {
     }
     xs.sort_by(f64::total_cmp);
     xs[xs.len() / 2]
+}
+
+/// The time-step floor ([`DT_FLOOR_FRACTION`]): a [`PhysicsError`] naming the fastest soil
+/// particle (the solver does not say which particle limited the step).
+fn time_step_floor<M: Simulation>(sim: &M, dt_floor: f64) -> Result<(), PhysicsError> {
+    let p = sim.progress();
+    if p.dt_s >= dt_floor || !(dt_floor > 0.0) {
+        return Ok(());
+    }
+    let v = sim.view().velocity;
+    let speed2 = |k: usize| v[k][0] * v[k][0] + v[k][1] * v[k][1] + v[k][2] * v[k][2];
+    let fastest = (0..v.len()).fold(0, |b, k| if speed2(k) > speed2(b) { k } else { b });
+    Err(PhysicsError {
+        step: p.step,
+        particle: fastest,
+        quantity: "dt",
+        value: p.dt_s,
+        why: "the time step fell below its floor, 1e-3 x the initial step (particle: the fastest one)",
+    })
 }

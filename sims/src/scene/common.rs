@@ -142,6 +142,22 @@ pub struct OutputSpec {
     pub frames: u32,
     /// Rows of history.csv over the run (probe cadence).
     pub history_rows: u32,
+    /// Wall-clock seconds between two checkpoints (`talus run --resume`), in [0, 1e6];
+    /// 0 = none during the run (the one at the stop is still written). Default 600.
+    /// Left out of scene.toml when default, so it does not change packing-cache keys.
+    #[serde(skip_serializing_if = "is_default_checkpoint_interval")]
+    pub checkpoint_interval_s: f64,
+    /// Also a checkpoint every this many steps (≥ 1; deterministic, for tests and
+    /// short runs). Default: none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every_steps: Option<u64>,
+}
+
+/// Default `[output] checkpoint_interval_s`: ten minutes of wall-clock time.
+pub const DEFAULT_CHECKPOINT_INTERVAL_S: f64 = 600.0;
+
+fn is_default_checkpoint_interval(x: &f64) -> bool {
+    x.to_bits() == DEFAULT_CHECKPOINT_INTERVAL_S.to_bits()
 }
 
 impl Default for OutputSpec {
@@ -149,6 +165,8 @@ impl Default for OutputSpec {
         Self {
             frames: 11,
             history_rows: 400,
+            checkpoint_interval_s: DEFAULT_CHECKPOINT_INTERVAL_S,
+            checkpoint_every_steps: None,
         }
     }
 }

@@ -17,6 +17,9 @@ use crate::sim::{Energies, ParticleView, PhysicsError, Progress, SetupError, Set
 use crate::walls::{cylinder_gap, floor_gap, Cylinder, Motion};
 use rayon::prelude::*;
 
+#[path = "checkpoint.rs"]
+mod checkpoint;
+
 /// Lowest height of a soil particle's centre, as a fraction of Δx. A particle whose centre
 /// nears the floor nears its own ghost, whose pair terms vanish with the distance (∇W(0) = 0):
 /// it loses its no-slip friction and is squeezed out from under the pile as a frictionless
