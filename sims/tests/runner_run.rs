@@ -14,6 +14,7 @@ fn opts(threads: usize) -> RunOptions {
         threads,
         quiet: true,
         scene_name: "toy".into(),
+        ..Default::default()
     }
 }
 

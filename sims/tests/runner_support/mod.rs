@@ -10,7 +10,8 @@ use talus_sims::scene::{
     CostEstimate, FieldError, GeometrySpec, OutputSpec, SceneHeader, SceneSpec, StopSpec, WallSpec,
 };
 use talus_sims::sim::{
-    Energies, Field, ParticleView, PhysicsError, Progress, SetupError, Simulation,
+    Checkpoint, CheckpointError, CheckpointReader, CheckpointWriter, Energies, Field, ParticleView,
+    PhysicsError, Progress, SetupError, Simulation,
 };
 
 pub const G: f64 = 9.81;
@@ -30,6 +31,10 @@ pub struct ToyMaterial {
     /// Inject a physics failure at this step.
     #[serde(default)]
     pub fail_at_step: Option<u64>,
+    /// From this step on, report a time step that halves every step (the runner's
+    /// time-step floor must stop the run).
+    #[serde(default)]
+    pub dt_collapse_at_step: Option<u64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -203,6 +208,7 @@ pub struct ToySim {
     u_r: f64,
     step: u64,
     fail_at: Option<u64>,
+    dt_collapse_at: Option<u64>,
 }
 
 impl ToySim {
@@ -246,6 +252,7 @@ impl ToySim {
             u_r: s.wall.u_r_m_per_s.unwrap_or(0.05),
             step: 0,
             fail_at: s.material.fail_at_step,
+            dt_collapse_at: s.material.dt_collapse_at_step,
         })
     }
 }
@@ -289,10 +296,14 @@ impl Simulation for ToySim {
     }
     fn progress(&self) -> Progress {
         let t = self.step as f64 * DT;
+        let shrink = match self.dt_collapse_at {
+            Some(k) if self.step > k => 0.5f64.powi((self.step - k).min(1000) as i32),
+            _ => 1.0,
+        };
         Progress {
             step: self.step,
             time_s: t,
-            dt_s: DT,
+            dt_s: DT * shrink,
             wall_radius_m: self.r_i + self.u_r * t,
         }
     }
@@ -323,6 +334,113 @@ impl Simulation for ToySim {
                 values: &self.density,
             }],
         }
+    }
+}
+
+impl Checkpoint for ToySim {
+    fn save_state(&self, w: &mut CheckpointWriter) {
+        w.section("toy");
+        w.value(self.step);
+        w.array(&self.y);
+        w.array(&self.vz);
+        w.array(&self.position);
+        w.array(&self.velocity);
+    }
+    fn load_state(&mut self, r: &mut CheckpointReader<'_>) -> Result<(), CheckpointError> {
+        r.section("toy")?;
+        self.step = r.value()?;
+        r.array_exact("toy heights", &mut self.y)?;
+        r.array_exact("toy speeds", &mut self.vz)?;
+        r.array_exact("toy positions", &mut self.position)?;
+        r.array_exact("toy velocities", &mut self.velocity)
+    }
+}
+
+/// A solver wrapper that raises the interrupt flag (as SIGINT would) once the inner
+/// solver reaches step `at`: a deterministic interruption.
+pub struct InterruptAt<M> {
+    pub inner: M,
+    pub at: u64,
+    pub flag: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl<M: Simulation> Simulation for InterruptAt<M> {
+    fn step(&mut self) -> Result<(), PhysicsError> {
+        self.inner.step()?;
+        if self.inner.progress().step == self.at {
+            self.flag.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        Ok(())
+    }
+    fn progress(&self) -> Progress {
+        self.inner.progress()
+    }
+    fn energies(&self) -> Energies {
+        self.inner.energies()
+    }
+    fn wall_in_contact(&self) -> bool {
+        self.inner.wall_in_contact()
+    }
+    fn view(&self) -> ParticleView<'_> {
+        self.inner.view()
+    }
+}
+
+impl<M: Checkpoint> Checkpoint for InterruptAt<M> {
+    fn save_state(&self, w: &mut CheckpointWriter) {
+        self.inner.save_state(w)
+    }
+    fn load_state(&mut self, r: &mut CheckpointReader<'_>) -> Result<(), CheckpointError> {
+        self.inner.load_state(r)
+    }
+}
+
+/// Every file of a run directory (relative path → bytes), checkpoints and status left
+/// out, and summary.json without `wall_seconds` and `threads` (which may differ).
+pub fn dir_files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    for sub in ["", "frames"] {
+        for e in std::fs::read_dir(dir.join(sub)).unwrap() {
+            let e = e.unwrap();
+            let name = e.file_name().into_string().unwrap();
+            if e.path().is_dir() || name == "status.json" || name.starts_with('.') {
+                continue;
+            }
+            let rel = if sub.is_empty() {
+                name.clone()
+            } else {
+                format!("{sub}/{name}")
+            };
+            let mut bytes = std::fs::read(e.path()).unwrap();
+            if name == "summary.json" {
+                let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                v["wall_seconds"] = serde_json::Value::Null;
+                v["threads"] = serde_json::Value::Null;
+                bytes = serde_json::to_vec_pretty(&v).unwrap();
+            }
+            out.insert(rel, bytes);
+        }
+    }
+    out
+}
+
+/// Assert two run directories hold the same files with the same bytes.
+pub fn assert_same_files(a: &std::path::Path, b: &std::path::Path) {
+    let (fa, fb) = (dir_files(a), dir_files(b));
+    assert_eq!(
+        fa.keys().collect::<Vec<_>>(),
+        fb.keys().collect::<Vec<_>>(),
+        "{} vs {}",
+        a.display(),
+        b.display()
+    );
+    for (k, v) in &fa {
+        assert!(
+            v == &fb[k],
+            "{k} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
     }
 }
 
