@@ -261,9 +261,10 @@ fn sph_is_bitwise_identical_for_1_2_4_threads_and_across_a_resume() {
     assert_same_files(&dirs[0], &r);
 }
 
-/// A DEM column of 4 × 4 × 3 layers of touching grains thrown into motion (seeded
-/// velocities), run for a fixed number of steps: contacts open and close, tangential
-/// springs (grain and floor) carry history, the pair list is rebuilt, grains rotate.
+/// A DEM column of 4 × 4 × 3 layers of touching grains under gravity tilted by 22° (the
+/// stack shears and loads its contacts sideways) with small seeded random velocities, run
+/// for a fixed number of steps: contacts persist and carry tangential springs (grain and
+/// floor), others open and close, the pair list is rebuilt, grains rotate.
 fn dem_setup() -> (
     DemScene,
     impl Fn(&DemScene) -> Result<DemSimulation, SetupError> + Sync,
@@ -273,7 +274,7 @@ fn dem_setup() -> (
         "output.checkpoint_every_steps=400",
         "output.frames=3",
         "output.history_rows=20",
-        "numerics.skin_fraction=0.05",
+        "numerics.skin_fraction=0.01",
     ]
     .map(String::from)
     .to_vec();
@@ -301,14 +302,15 @@ fn dem_setup() -> (
             settle_time_s: 0.0,
         };
         let mut sim = DemSimulation::from_packing(s, packing)?;
-        // A fixed pseudo-random field (LCG), about 0.2 m/s: many collisions in 2500 steps.
+        sim.set_gravity([4.0, 0.0, -9.81]);
+        // A fixed pseudo-random field (LCG), up to 1 cm/s.
         let mut x: u64 = 12345;
         for v in sim.velocities_mut() {
             for c in v.iter_mut() {
                 x = x
                     .wrapping_mul(6364136223846793005)
                     .wrapping_add(1442695040888963407);
-                *c = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.4;
+                *c = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02;
             }
         }
         Ok(sim)

@@ -187,6 +187,85 @@ pub trait SceneSpec: serde::de::DeserializeOwned + Serialize + Clone + Send + Sy
     fn estimate(&self) -> CostEstimate;
 }
 
+/// The `[wall]`, `[stop]` and `[output]` rules every method shares, checked by the loader
+/// after the method's own [`SceneSpec::validate`] (so a method may be stricter first).
+pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
+    let pos = |v: f64| v.is_finite() && v > 0.0;
+    let w = s.wall();
+    if let Some(u) = w.u_r_m_per_s {
+        if !pos(u) {
+            return Err(FieldError::new(
+                "wall.u_r_m_per_s",
+                u,
+                "a speed > 0 [m/s] (a wall that does not move never lets the column go; \
+                 wall.motion = \"release\" removes it at t = 0)",
+            ));
+        }
+    }
+    if let Some(i) = w.midi_number {
+        if !(pos(i) && i <= 1.0) {
+            return Err(FieldError::new("wall.midi_number", i, "I in (0, 1]"));
+        }
+    }
+    if let Some(d) = w.midi_grain_size_m {
+        if !pos(d) {
+            return Err(FieldError::new(
+                "wall.midi_grain_size_m",
+                d,
+                "a size > 0 [m]",
+            ));
+        }
+    }
+    let st = s.stop();
+    let f = st.kinetic_energy_fraction;
+    if !(pos(f) && f < 1.0) {
+        return Err(FieldError::new(
+            "stop.kinetic_energy_fraction",
+            f,
+            "a fraction in (0, 1)",
+        ));
+    }
+    if let Some(t) = st.max_time_s {
+        if !pos(t) {
+            return Err(FieldError::new("stop.max_time_s", t, "a time > 0 [s]"));
+        }
+    }
+    if st.max_steps == Some(0) {
+        return Err(FieldError::new("stop.max_steps", 0, "an integer >= 1"));
+    }
+    let o = s.output();
+    if o.frames > 100_000 {
+        return Err(FieldError::new(
+            "output.frames",
+            o.frames,
+            "an integer in [0, 100000]",
+        ));
+    }
+    if o.history_rows > 10_000_000 {
+        return Err(FieldError::new(
+            "output.history_rows",
+            o.history_rows,
+            "an integer in [0, 10000000]",
+        ));
+    }
+    let c = o.checkpoint_interval_s;
+    if !(c.is_finite() && (0.0..=1e7).contains(&c)) {
+        return Err(FieldError::new(
+            "output.checkpoint_interval_s",
+            c,
+            "wall-clock seconds in [0, 1e7] (0: no checkpoints during the run)",
+        ));
+    }
+    if o.checkpoint_every_steps == Some(0) {
+        return Err(FieldError::new(
+            "output.checkpoint_every_steps",
+            0,
+            "an integer >= 1 (leave it out for none)",
+        ));
+    }
+    Ok(())
+}
+
 /// The cost of a run, known before it starts.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CostEstimate {

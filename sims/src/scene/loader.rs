@@ -179,7 +179,7 @@ impl SceneSource {
             .clone()
             .try_into()
             .map_err(|e| self.schema_error::<S>(e))?;
-        scene.validate().map_err(|e| self.field_error::<S>(e))?;
+        validate_all(&scene).map_err(|e| self.field_error::<S>(e))?;
         Ok(scene)
     }
 
@@ -254,7 +254,7 @@ impl SceneSource {
         let valid = |t: &toml::Table| {
             t.clone()
                 .try_into::<S>()
-                .is_ok_and(|s| s.validate().is_ok())
+                .is_ok_and(|s| validate_all(&s).is_ok())
         };
         let mut table = self.file_table.clone();
         if self.overrides.is_empty() || !valid(&table) {
@@ -279,6 +279,12 @@ impl SceneSource {
             None => err.place.at = find_key(&self.text, field),
         }
     }
+}
+
+/// The method's own rules, then the shared ones.
+fn validate_all<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
+    s.validate()?;
+    super::common::validate_common(s)
 }
 
 /// `sims::scene::load_file`: read, override, type and validate a scene.

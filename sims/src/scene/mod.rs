@@ -10,7 +10,7 @@ pub mod loader;
 pub mod locate;
 
 pub use common::{
-    CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader, SceneSpec, StopSpec,
-    WallMotion, WallSpec,
+    validate_common, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader,
+    SceneSpec, StopSpec, WallMotion, WallSpec, DEFAULT_CHECKPOINT_INTERVAL_S,
 };
 pub use loader::{load_file, peek_method, Place, SceneError, SceneErrorKind, SceneSource};
