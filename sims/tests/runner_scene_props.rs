@@ -1,5 +1,10 @@
-//! Property tests of the scene loader: arbitrary text and arbitrary `--set` arguments give
-//! a scene or a `SceneError`, never a panic; every error names the file.
+//! Property tests (the fuzz target of issue 7): arbitrary text and arbitrary `--set`
+//! arguments give a scene or a `SceneError`, never a panic, for the toy, SPH and DEM scenes;
+//! every error names the file. Damaged checkpoints (bytes changed behind a valid checksum,
+//! truncated, extended) are refused or loaded, never a panic.
+//!
+//! CI runs `TALUS_FUZZ_CASES` (default 300) cases per property; a long run outside CI:
+//! `TALUS_FUZZ_CASES=100000 cargo test --release -p talus-sims --test runner_scene_props`.
 
 mod runner_support;
 
@@ -7,7 +12,104 @@ use std::path::Path;
 
 use proptest::prelude::*;
 use runner_support::{ToyScene, TOY_TOML};
-use talus_sims::scene::SceneSource;
+use talus_sims::dem::{DemScene, DemSimulation};
+use talus_sims::output::checkpoint::{fnv1a64, CheckpointReader, CheckpointWriter};
+use talus_sims::scene::{Method, SceneSource};
+use talus_sims::sim::{Checkpoint, SetupOptions};
+use talus_sims::sph::{SphScene, SphSimulation};
+
+fn cases() -> u32 {
+    std::env::var("TALUS_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300)
+}
+
+const SPH_TOML: &str = include_str!("../../scenes/quick-sph-a2.toml");
+const DEM_TOML: &str = include_str!("../../scenes/quick-dem-a0.55.toml");
+
+/// Load a real scene (whichever method it names) with `sets`.
+fn load_real(text: &str, sets: &[String]) -> Result<(), String> {
+    let src = SceneSource::from_text(Path::new("real.toml"), text.to_string(), sets)
+        .map_err(|e| e.to_string())?;
+    match src.method().map_err(|e| e.to_string())? {
+        Method::Sph => src.scene::<SphScene>().map(|_| ()),
+        Method::Dem => src.scene::<DemScene>().map(|_| ()),
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// Every key of the SPH and DEM scenes (and some that are not).
+fn real_key() -> impl Strategy<Value = String> {
+    prop::sample::select(vec![
+        "scene.method",
+        "scene.seed",
+        "scene.name",
+        "geometry.aspect_ratio",
+        "geometry.r_i_m",
+        "wall.motion",
+        "wall.u_r_m_per_s",
+        "wall.midi_number",
+        "wall.midi_grain_size_m",
+        "stop.kinetic_energy_fraction",
+        "stop.max_time_s",
+        "stop.max_steps",
+        "output.frames",
+        "output.history_rows",
+        "output.checkpoint_interval_s",
+        "output.checkpoint_every_steps",
+        "material.bulk_modulus_pa",
+        "material.poisson_ratio",
+        "material.friction_deg",
+        "material.dilatancy_deg",
+        "material.cohesion_pa",
+        "material.density_kg_per_m3",
+        "material.diameter_m",
+        "material.diameter_spread",
+        "material.restitution",
+        "numerics.dx_m",
+        "numerics.h_over_dx",
+        "numerics.courant",
+        "numerics.time_step_factor",
+        "numerics.viscosity_alpha",
+        "numerics.viscosity_beta",
+        "numerics.artificial_stress_eps",
+        "numerics.artificial_stress_n",
+        "numerics.k0",
+        "numerics.settle_time_s",
+        "numerics.settle_damping_per_s",
+        "numerics.wall_layers",
+        "numerics.skin_over_dx",
+        "numerics.initial_stress",
+        "numerics.dt_factor",
+        "numerics.skin_fraction",
+        "effects.plasticity",
+        "effects.plastic_strain",
+        "effects.layer_tags",
+        "effects.rotational_resistance",
+        "effects.rotational_resistance.factor",
+        "effects.tangential_friction",
+        "effects.damping",
+        "effects.energy",
+        "layers.horizontal",
+        "layers.vertical",
+        "contact.k_n_n_per_m",
+        "contact.k_s_n_per_m",
+        "contact.tangential_damping_fraction",
+        "contact.floor.k_n_n_per_m",
+        "contact.floor.friction_deg",
+        "contact.cylinder.k_s_n_per_m",
+        "packing.porosity_target",
+        "packing.overfill",
+        "packing.settle_ke_fraction",
+        "packing.max_settle_time_s",
+        "packing.friction_deg",
+        "packing.cache",
+        "nope",
+        "material.x.y",
+    ])
+    .prop_map(str::to_string)
+}
 
 fn load(text: String, sets: &[String]) -> Result<ToyScene, String> {
     let src =
@@ -54,7 +156,7 @@ fn value() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn arbitrary_text_never_panics(text in "[ -~\n]{0,200}") {
@@ -82,4 +184,114 @@ proptest! {
             prop_assert!(args.iter().any(|a| e.contains(&format!("--set {a}"))), "{} from {:?}", e, args);
         }
     }
+
+    #[test]
+    fn real_scenes_with_arbitrary_sets_never_panic(
+        dem in any::<bool>(),
+        sets in prop::collection::vec((real_key(), value()), 1..5),
+    ) {
+        let args: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let text = if dem { DEM_TOML } else { SPH_TOML };
+        if let Err(e) = load_real(text, &args) {
+            prop_assert!(e.starts_with("real.toml"), "{}", e);
+            prop_assert!(args.iter().any(|a| e.contains(&format!("--set {a}"))), "{} from {:?}", e, args);
+        }
+    }
+
+    #[test]
+    fn real_scene_text_mutations_never_panic(dem in any::<bool>(), cut in 0usize..2000, insert in "[ -~\n]{0,8}") {
+        let mut text = if dem { DEM_TOML } else { SPH_TOML }.to_string();
+        let cut = cut.min(text.len());
+        let at = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+        text.insert_str(at, &insert);
+        if let Err(e) = load_real(&text, &[]) {
+            prop_assert!(e.starts_with("real.toml"), "{}", e);
+        }
+    }
+}
+
+/// A payload damaged at `at` (xor `mask`), truncated or extended, re-wrapped with a valid
+/// header and checksum: only the parser stands between it and the solver.
+fn damaged(file: &[u8], at: usize, mask: u8, resize: i64) -> Vec<u8> {
+    const HEADER: usize = 36;
+    let mut payload = file[HEADER..file.len() - 8].to_vec();
+    if !payload.is_empty() {
+        let k = at % payload.len();
+        payload[k] ^= mask;
+    }
+    let new_len = (payload.len() as i64 + resize).max(0) as usize;
+    payload.resize(new_len, 0xA5);
+    let mut out = file[..HEADER].to_vec();
+    out[28..36].copy_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload);
+    let sum = fnv1a64(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    out
+}
+
+fn small_dem() -> DemSimulation {
+    let text = DEM_TOML.to_string();
+    let scene: DemScene = SceneSource::from_text(Path::new("d.toml"), text, &[])
+        .unwrap()
+        .scene()
+        .unwrap();
+    let d = scene.material.diameter_m;
+    let pos: Vec<[f64; 3]> = (0..18)
+        .map(|k| {
+            [
+                (k % 3) as f64 * d,
+                ((k / 3) % 3) as f64 * d,
+                (k / 9) as f64 * d + 0.5 * d,
+            ]
+        })
+        .collect();
+    let packing = talus_sims::dem::packing::Packing {
+        radius: vec![0.5 * d; pos.len()],
+        pos,
+        from_cache: false,
+        settle_time_s: 0.0,
+    };
+    DemSimulation::from_packing(&scene, packing).unwrap()
+}
+
+fn small_sph() -> SphSimulation {
+    let sets = vec!["geometry.aspect_ratio=0.5".to_string()];
+    let scene: SphScene = SceneSource::from_text(Path::new("s.toml"), SPH_TOML.to_string(), &sets)
+        .unwrap()
+        .scene()
+        .unwrap();
+    SphSimulation::for_resume(&scene).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases().min(2000)))]
+
+    #[test]
+    fn damaged_checkpoints_are_refused_or_loaded_never_a_panic(
+        dem in any::<bool>(), at in any::<usize>(), mask in 1u8..=255, resize in -64i64..64,
+    ) {
+        thread_local! {
+            static SIMS: std::cell::RefCell<(DemSimulation, SphSimulation)> =
+                std::cell::RefCell::new((small_dem(), small_sph()));
+        }
+        SIMS.with(|s| {
+            let (d, p) = &mut *s.borrow_mut();
+            let mut w = CheckpointWriter::new();
+            if dem { d.save_state(&mut w) } else { p.save_state(&mut w) }
+            let file = damaged(&w.finish(7, 0), at, mask, resize);
+            let mut r = CheckpointReader::open(&file, 7).unwrap();
+            // Ok or Err are both fine; what matters is that it returns.
+            let _ = if dem { d.load_state(&mut r) } else { p.load_state(&mut r) };
+        });
+    }
+}
+
+#[test]
+fn the_damage_helper_keeps_a_valid_envelope() {
+    let mut w = CheckpointWriter::new();
+    w.value(1.0f64);
+    let f = damaged(&w.finish(7, 0), 0, 0xFF, 3);
+    let mut r = CheckpointReader::open(&f, 7).unwrap();
+    assert_ne!(r.value::<f64>().unwrap(), 1.0);
+    let _ = SetupOptions::default();
 }

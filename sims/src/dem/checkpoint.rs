@@ -11,7 +11,9 @@
 
 use super::DemSimulation;
 use crate::dem::solver::EnergyLedger;
-use crate::output::checkpoint::{CheckpointError, CheckpointReader, CheckpointWriter};
+use crate::output::checkpoint::{
+    check_positions, CheckpointError, CheckpointReader, CheckpointWriter,
+};
 use crate::sim::Checkpoint;
 
 fn mismatch(what: &str, expected: impl ToString, found: impl ToString) -> CheckpointError {
@@ -87,6 +89,8 @@ impl Checkpoint for DemSimulation {
         if x_ref.len() != n {
             return Err(mismatch("DEM pair-list positions", n, x_ref.len()));
         }
+        check_positions("DEM positions", &g.pos)?;
+        check_positions("DEM pair-list positions", &x_ref)?;
         let builds: u64 = r.value()?;
         let pairs = r.value::<u64>()? as usize;
         s.pairs.rebuild(&x_ref);

@@ -358,6 +358,23 @@ impl<'a> CheckpointReader<'a> {
     }
 }
 
+/// Positions a checkpoint may hold: finite and within this distance of the origin [m] (no
+/// scene is near that size; beyond it a file that passed its checksum was still not written
+/// by talus, and rebuilding a cell grid over it would exhaust memory).
+pub const POSITION_BOUND_M: f64 = 1e3;
+
+/// `Mismatch` unless every coordinate is finite and within [`POSITION_BOUND_M`].
+pub fn check_positions(what: &str, xs: &[[f64; 3]]) -> Result<(), CheckpointError> {
+    match xs.iter().flatten().find(|c| !(c.abs() <= POSITION_BOUND_M)) {
+        None => Ok(()),
+        Some(c) => Err(CheckpointError::Mismatch {
+            what: what.into(),
+            expected: format!("finite coordinates within {POSITION_BOUND_M} m"),
+            found: c.to_string(),
+        }),
+    }
+}
+
 /// Where checkpoints live in a run directory.
 pub fn checkpoint_dir(run_dir: &Path) -> PathBuf {
     run_dir.join("checkpoints")

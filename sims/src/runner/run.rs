@@ -188,8 +188,26 @@ where
         eprintln!("resuming from {}", path.display());
     }
     let rundir = RunDir::create(dir)?;
+    remove_stray_temporaries(dir);
     rundir.write_status(&Status::new(RunState::Running, "running (resumed)", 0, 0.0))?;
     in_pool(scene, rundir, opts, build, Some((path, bytes)))
+}
+
+/// Remove the `.NAME.tmp-PID` files an atomic write leaves when the process is killed
+/// in the middle of it (best effort: they are only clutter).
+fn remove_stray_temporaries(dir: &Path) {
+    for sub in ["", "frames", "checkpoints"] {
+        let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            if name.starts_with('.') && name.contains(".tmp-") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
 }
 
 /// The scene as run, as TOML: stored as scene.toml, and hashed into every checkpoint.

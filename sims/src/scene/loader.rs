@@ -186,7 +186,19 @@ impl SceneSource {
     /// Find who is to blame for a schema error of the combined table.
     fn schema_error<S: SceneSpec>(&self, combined: toml::de::Error) -> SceneError {
         if let Err(e) = toml::from_str::<S>(&self.text) {
-            return self.file_schema_error(&e);
+            let mut err = self.file_schema_error(&e);
+            // A --set that switched the method made the file's own keys wrong: name it too.
+            let method = |t: &toml::Table| t.get("scene").and_then(|s| s.get("method")).cloned();
+            if method(&self.file_table) != method(&self.table) {
+                let o = self.overrides.iter().rev().find(|o| {
+                    let mut t = self.file_table.clone();
+                    apply(&mut t, o).is_ok() && method(&t) != method(&self.file_table)
+                });
+                if let Some(o) = o {
+                    err.place.set_arg = Some(o.arg.clone());
+                }
+            }
+            return err;
         }
         let mut table = self.file_table.clone();
         for o in &self.overrides {

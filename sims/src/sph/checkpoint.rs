@@ -10,7 +10,9 @@
 //! one the uninterrupted run takes.
 
 use super::SphSimulation;
-use crate::output::checkpoint::{CheckpointError, CheckpointReader, CheckpointWriter};
+use crate::output::checkpoint::{
+    check_positions, CheckpointError, CheckpointReader, CheckpointWriter,
+};
 use crate::scene::common::SceneSpec;
 use crate::sim::{Checkpoint, SetupError};
 use crate::sph::scene::SphScene;
