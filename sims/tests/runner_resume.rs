@@ -183,7 +183,7 @@ fn a_failed_checkpoint_write_is_named_and_loses_no_checkpoint() {
     let msg = e.to_string();
     assert!(matches!(e, RunError::CheckpointWrite { .. }), "{msg}");
     assert!(
-        msg.contains("step_000000000150.ckpt") && msg.contains("earlier checkpoints"),
+        msg.contains("step_000000000150.ckpt") && msg.contains("checkpoints are kept"),
         "{msg}"
     );
     assert_eq!(status(&b)["status"], "failed");

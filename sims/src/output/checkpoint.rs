@@ -365,7 +365,11 @@ pub const POSITION_BOUND_M: f64 = 1e3;
 
 /// `Mismatch` unless every coordinate is finite and within [`POSITION_BOUND_M`].
 pub fn check_positions(what: &str, xs: &[[f64; 3]]) -> Result<(), CheckpointError> {
-    match xs.iter().flatten().find(|c| !(c.abs() <= POSITION_BOUND_M)) {
+    match xs
+        .iter()
+        .flatten()
+        .find(|c| !c.is_finite() || c.abs() > POSITION_BOUND_M)
+    {
         None => Ok(()),
         Some(c) => Err(CheckpointError::Mismatch {
             what: what.into(),
@@ -398,7 +402,7 @@ pub fn list_checkpoints(run_dir: &Path) -> Vec<(u64, PathBuf)> {
             Some((step.parse().ok()?, e.path()))
         })
         .collect();
-    out.sort_by(|a, b| b.0.cmp(&a.0));
+    out.sort_by_key(|e| std::cmp::Reverse(e.0));
     out
 }
 

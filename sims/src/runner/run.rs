@@ -73,7 +73,9 @@ pub enum RunError {
     Deposit(#[from] DepositError),
     #[error("cannot start {threads} worker threads: {message}")]
     Threads { threads: usize, message: String },
-    #[error("{source}; the earlier checkpoints in {} are kept: once it is writable, resume with: talus run --resume {}", .dir.join("checkpoints").display(), .dir.display())]
+    /// A file (a checkpoint, a frame …) could not be written after checkpoints were: they
+    /// are kept, and the run can be resumed once the disk has room.
+    #[error("{source}; the checkpoints in {} are kept: once the disk has room and the directory is writable, resume with: talus run --resume {}", .dir.join("checkpoints").display(), .dir.display())]
     CheckpointWrite {
         dir: PathBuf,
         #[source]
@@ -238,6 +240,15 @@ where
     let result = pool.and_then(|pool| {
         let threads = pool.current_num_threads();
         pool.install(|| Run::new(scene, dir, opts, threads).and_then(|run| run.go(build, resume)))
+    });
+    let result = result.map_err(|e| match e {
+        RunError::Output(source) if !list_checkpoints(&out_dir).is_empty() => {
+            RunError::CheckpointWrite {
+                dir: out_dir.clone(),
+                source,
+            }
+        }
+        e => e,
     });
     if let Err(e) = &result {
         // Best effort: when even this cannot be written, the error itself says why.
@@ -652,7 +663,7 @@ fn median(xs: &mut [f64]) -> f64 {
 /// particle (the solver does not say which particle limited the step).
 fn time_step_floor<M: Simulation>(sim: &M, dt_floor: f64) -> Result<(), PhysicsError> {
     let p = sim.progress();
-    if p.dt_s >= dt_floor || !(dt_floor > 0.0) {
+    if p.dt_s >= dt_floor || dt_floor.is_nan() || dt_floor <= 0.0 {
         return Ok(());
     }
     let v = sim.view().velocity;

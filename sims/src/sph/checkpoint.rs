@@ -109,6 +109,8 @@ impl Checkpoint for SphSimulation {
                 self.x_at_build.len(),
             ));
         }
+        check_positions("SPH positions", &self.p.x)?;
+        check_positions("SPH neighbour-list positions", &self.x_at_build)?;
         self.grid.rebuild(&self.x_at_build);
         self.nl
             .build(&self.grid, &self.x_at_build, self.cutoff, false);
