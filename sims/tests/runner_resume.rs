@@ -261,6 +261,44 @@ fn sph_is_bitwise_identical_for_1_2_4_threads_and_across_a_resume() {
     assert_same_files(&dirs[0], &r);
 }
 
+/// The SPH column with its moving wall (dynamic wall particles whose density and stress
+/// are stored and restored) after a settling phase (which a resumed solver skips), cut at
+/// a fixed step count.
+#[test]
+fn sph_with_a_moving_wall_after_settling_is_bitwise_identical_across_threads_and_a_resume() {
+    let sets: Vec<String> = [
+        "geometry.aspect_ratio=1",
+        "numerics.settle_time_s=0.02",
+        "numerics.settle_damping_per_s=50",
+        "stop.max_steps=450",
+        "output.checkpoint_every_steps=150",
+        "output.frames=3",
+        "output.history_rows=20",
+    ]
+    .map(String::from)
+    .to_vec();
+    let text = include_str!("../../scenes/quick-sph-a2.toml").to_string();
+    let scene: SphScene = SceneSource::from_text(Path::new("quick-sph-a2.toml"), text, &sets)
+        .unwrap()
+        .scene()
+        .unwrap();
+    let build = |s: &SphScene| SphSimulation::new(s, &SetupOptions::default());
+    let limit = |e: RunError| assert!(matches!(e, RunError::Incomplete { step: 450, .. }), "{e}");
+    let a = temp_dir("sph-wall-1");
+    limit(run_scene(&scene, build, &a, &opts(1, None)).unwrap_err());
+    let b = temp_dir("sph-wall-2");
+    limit(run_scene(&scene, build, &b, &opts(2, None)).unwrap_err());
+    assert_same_files(&a, &b);
+    let sim = build(&scene).unwrap();
+    assert!(sim.wall_particles().0 > 0, "the wall takes part");
+
+    let r = temp_dir("sph-wall-resume");
+    let e = interrupted(&scene, build, &r, 2, 333);
+    assert!(matches!(e, RunError::Interrupted { step: 333, .. }), "{e}");
+    limit(resume_scene(&scene, SphSimulation::for_resume, &r, &opts(1, None)).unwrap_err());
+    assert_same_files(&a, &r);
+}
+
 /// A DEM column of 4 × 4 × 3 layers of touching grains under gravity tilted by 22° (the
 /// stack shears and loads its contacts sideways) with small seeded random velocities, run
 /// for a fixed number of steps: contacts persist and carry tangential springs (grain and
