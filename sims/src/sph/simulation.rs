@@ -6,7 +6,7 @@ use super::gray2001_artificial_stress::{artificial_stress, may_be_tensile};
 use super::kernel::CubicSpline;
 use super::lattice;
 use super::monaghan_artificial_viscosity::ArtificialViscosity;
-use super::rates::{self, Fields, Params, Rate};
+use super::rates::{self, Fields, HalfPairs, Params, Rate};
 use super::scene::{InitialStress, SphScene, GRAVITY};
 use super::state::{Columns, Optional, WallStore};
 use super::tensor::Sym;
@@ -64,7 +64,9 @@ pub struct SphSimulation {
     opt: Optional,
     rates: Vec<Rate>,
     grid: CellGrid,
+    /// Half neighbour list (j > i) and the sweep's work arrays for it.
     nl: NeighbourList,
+    half: HalfPairs,
     x_at_build: Vec<[f64; 3]>,
     step: u64,
     time: f64,
@@ -150,13 +152,15 @@ impl SphSimulation {
         let points = if cylinder.is_present() {
             lattice::wall(g.r_i_m, r_final, h_top + cutoff, layers, dx)
         } else {
-            Vec::new()
+            (Vec::new(), 0)
         };
+        let (points, max_level) = points;
         let wall = WallStore {
             rho: vec![rho0; points.len()],
             sigma: points.iter().map(|p| geostatic(p.z)).collect(),
-            mass: points.iter().map(|p| rho0 * p.volume).collect(),
+            mass: vec![0.0; points.len()],
             points,
+            max_level,
         };
         let cap = n_soil + wall.len();
         let mut p = Columns::with_capacity(cap);
@@ -225,6 +229,7 @@ impl SphSimulation {
             rates: Vec::with_capacity(cap),
             grid: CellGrid::new(cutoff),
             nl: NeighbourList::new(),
+            half: HalfPairs::default(),
             x_at_build: Vec::with_capacity(cap),
             step: 0,
             time: 0.0,
@@ -336,7 +341,14 @@ impl SphSimulation {
             tensile: self.opt.tensile.as_deref(),
             n_soil: self.n_soil,
         };
-        rates::compute(&f, &self.nl, &self.params, self.effects, &mut self.rates);
+        rates::compute(
+            &f,
+            &self.nl,
+            &mut self.half,
+            &self.params,
+            self.effects,
+            &mut self.rates,
+        );
         self.touching = self.rates[..self.n_soil].iter().any(|r| r.touches_wall);
     }
 
@@ -527,9 +539,16 @@ impl SphSimulation {
                     z_top = z_top.max(x[2]);
                 }
             }
+            let (dx, max_level) = (self.dx, self.wall.max_level);
             for (k, pt) in self.wall.points.iter().enumerate() {
                 if pt.z < z_top + self.cutoff && pt.offset + gap_min < self.cutoff {
-                    self.active.push(k as u32);
+                    // The ring's refinement level now; its particles carry the volume of
+                    // their current arc spacing.
+                    let l = pt.level_at(r_w, dx, max_level);
+                    if pt.level <= l {
+                        self.wall.mass[k] = self.rho0 * pt.volume_at(r_w, dx, l);
+                        self.active.push(k as u32);
+                    }
                 }
             }
             for &w in &self.active {
@@ -545,7 +564,8 @@ impl SphSimulation {
             }
         }
         self.grid.rebuild(&self.p.x);
-        self.nl.build(&self.grid, &self.p.x, self.cutoff, false);
+        self.nl.build(&self.grid, &self.p.x, self.cutoff, true);
+        self.half.rebuild(&self.nl, self.p.len());
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&self.p.x);
     }
