@@ -3,7 +3,7 @@
 //! A child module of `simulation` (declared there with `#[path]`), so it reads the solver's
 //! private fields without widening their visibility. Saved: step, time, last dt, wall
 //! speed and damping, every integrated column of the soil and active wall particles, the
-//! active wall set, the stored wall density and stress, the plastic strain, and the
+//! active wall set, the stored wall density, stress and mass, the plastic strain, and the
 //! positions the neighbour list was last built at. Restored lists are rebuilt from those
 //! positions (the build is a pure function of them), and the rates of the current state
 //! are re-evaluated (a pure function of state and list), so the next step is bitwise the
@@ -53,6 +53,7 @@ impl Checkpoint for SphSimulation {
         w.array(&self.active);
         w.array(&self.wall.rho);
         w.array(&self.wall.sigma);
+        w.array(&self.wall.mass);
         w.array(self.opt.plastic_strain.as_deref().unwrap_or(&[]));
         w.array(&self.x_at_build);
     }
@@ -94,6 +95,7 @@ impl Checkpoint for SphSimulation {
         }
         r.array_exact("SPH wall densities", &mut self.wall.rho)?;
         r.array_exact("SPH wall stresses", &mut self.wall.sigma)?;
+        r.array_exact("SPH wall masses", &mut self.wall.mass)?;
         let strain: Vec<f64> = r.array()?;
         match &mut self.opt.plastic_strain {
             Some(e) if e.len() == strain.len() => e.copy_from_slice(&strain),
@@ -111,9 +113,11 @@ impl Checkpoint for SphSimulation {
         }
         check_positions("SPH positions", &self.p.x)?;
         check_positions("SPH neighbour-list positions", &self.x_at_build)?;
+        // As `rebuild` builds them (keep the two in step: the resume tests fail otherwise).
         self.grid.rebuild(&self.x_at_build);
         self.nl
-            .build(&self.grid, &self.x_at_build, self.cutoff, false);
+            .build(&self.grid, &self.x_at_build, self.cutoff, true);
+        self.half.rebuild(&self.nl, self.p.len());
         self.evaluate_rates();
         Ok(())
     }
