@@ -105,6 +105,26 @@ fn an_interrupted_toy_run_resumes_to_the_same_bytes() {
 }
 
 #[test]
+fn the_wall_clock_interval_writes_checkpoints_that_change_nothing() {
+    let mut scene = toy_scene();
+    scene.output.checkpoint_interval_s = 1e-4;
+    let a = temp_dir("interval-a");
+    let summary = run_scene(&scene, ToySim::new, &a, &opts(1, None)).unwrap();
+    let steps = steps_of(&a);
+    assert_eq!(steps.len(), 2, "{steps:?}");
+    assert_eq!(steps[0], summary.steps, "the stop's own checkpoint");
+    assert!(steps[1] > 0 && steps[1] < summary.steps, "{steps:?}");
+    let mut plain = scene.clone();
+    plain.output.checkpoint_interval_s = 0.0;
+    let b = temp_dir("interval-b");
+    run_scene(&plain, ToySim::new, &b, &opts(1, None)).unwrap();
+    for d in [&a, &b] {
+        std::fs::remove_file(d.join("scene.toml")).unwrap();
+    }
+    assert_same_files(&a, &b);
+}
+
+#[test]
 fn a_corrupt_newest_checkpoint_is_skipped_for_the_older_one() {
     let scene = toy_with_checkpoints(50);
     let a = temp_dir("corrupt-a");

@@ -13,7 +13,10 @@ use std::path::Path;
 use proptest::prelude::*;
 use runner_support::{ToyScene, TOY_TOML};
 use talus_sims::dem::{DemScene, DemSimulation};
-use talus_sims::output::checkpoint::{fnv1a64, CheckpointReader, CheckpointWriter};
+use talus_sims::output::checkpoint::{
+    fnv1a64, list_checkpoints, CheckpointReader, CheckpointWriter,
+};
+use talus_sims::runner::{resume_scene, run_scene, RunOptions};
 use talus_sims::scene::{Method, SceneSource};
 use talus_sims::sim::{Checkpoint, SetupOptions};
 use talus_sims::sph::{SphScene, SphSimulation};
@@ -284,6 +287,64 @@ proptest! {
             let _ = if dem { d.load_state(&mut r) } else { p.load_state(&mut r) };
         });
     }
+}
+
+/// A toy run interrupted at step 120 (checkpoints at 100 and 120), kept as a template.
+fn toy_checkpoint() -> &'static (ToyScene, Vec<u8>) {
+    static CELL: std::sync::OnceLock<(ToyScene, Vec<u8>)> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| {
+        let mut scene = runner_support::toy_scene();
+        scene.output.checkpoint_every_steps = Some(120);
+        scene.stop.max_steps = Some(3000);
+        let dir = runner_support::temp_dir("fuzz-toy-template");
+        let mut s = scene.clone();
+        s.material.fail_at_step = Some(130);
+        let _ = run_scene(&s, runner_support::ToySim::new, &dir, &quiet());
+        let (_, path) = list_checkpoints(&dir).remove(0);
+        // The template's scene differs only by fail_at_step: rewrite its scene hash.
+        let mut bytes = std::fs::read(path).unwrap();
+        let hash = fnv1a64(toml::to_string(&scene).unwrap().as_bytes());
+        bytes[12..20].copy_from_slice(&hash.to_le_bytes());
+        let n = bytes.len() - 8;
+        let sum = fnv1a64(&bytes[..n]);
+        bytes[n..].copy_from_slice(&sum.to_le_bytes());
+        (scene, bytes)
+    })
+}
+
+fn quiet() -> RunOptions {
+    RunOptions {
+        threads: 1,
+        quiet: true,
+        scene_name: "toy".into(),
+        ..Default::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases((cases() / 5).clamp(20, 2000)))]
+
+    /// The runner's own section too: a damaged toy checkpoint resumes or is refused.
+    #[test]
+    fn a_damaged_runner_checkpoint_resumes_or_is_refused(
+        at in any::<usize>(), mask in 1u8..=255, resize in -16i64..16,
+    ) {
+        let (scene, template) = toy_checkpoint();
+        let dir = runner_support::temp_dir("fuzz-toy-resume");
+        let file = damaged(template, at, mask, resize);
+        std::fs::create_dir_all(dir.join("checkpoints")).unwrap();
+        std::fs::write(dir.join("checkpoints/step_000000000120.ckpt"), file).unwrap();
+        let _ = resume_scene(scene, runner_support::ToySim::new, &dir, &quiet());
+    }
+}
+
+#[test]
+fn the_toy_template_resumes_undamaged() {
+    let (scene, template) = toy_checkpoint();
+    let dir = runner_support::temp_dir("fuzz-toy-undamaged");
+    std::fs::create_dir_all(dir.join("checkpoints")).unwrap();
+    std::fs::write(dir.join("checkpoints/step_000000000120.ckpt"), template).unwrap();
+    resume_scene(scene, runner_support::ToySim::new, &dir, &quiet()).unwrap();
 }
 
 #[test]
