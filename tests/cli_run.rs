@@ -98,7 +98,7 @@ fn bench_rejects_bad_options() {
 fn help_lists_the_options() {
     let o = talus(&["run", "--help"]);
     let s = String::from_utf8_lossy(&o.stdout);
-    for opt in ["--out", "--set", "--threads", "--quiet"] {
+    for opt in ["--out", "--set", "--threads", "--quiet", "--resume"] {
         assert!(s.contains(opt), "{s}");
     }
     let o = talus(&["check", "--help"]);
