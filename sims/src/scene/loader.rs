@@ -179,14 +179,26 @@ impl SceneSource {
             .clone()
             .try_into()
             .map_err(|e| self.schema_error::<S>(e))?;
-        scene.validate().map_err(|e| self.field_error::<S>(e))?;
+        validate_all(&scene).map_err(|e| self.field_error::<S>(e))?;
         Ok(scene)
     }
 
     /// Find who is to blame for a schema error of the combined table.
     fn schema_error<S: SceneSpec>(&self, combined: toml::de::Error) -> SceneError {
         if let Err(e) = toml::from_str::<S>(&self.text) {
-            return self.file_schema_error(&e);
+            let mut err = self.file_schema_error(&e);
+            // A --set that switched the method made the file's own keys wrong: name it too.
+            let method = |t: &toml::Table| t.get("scene").and_then(|s| s.get("method")).cloned();
+            if method(&self.file_table) != method(&self.table) {
+                let o = self.overrides.iter().rev().find(|o| {
+                    let mut t = self.file_table.clone();
+                    apply(&mut t, o).is_ok() && method(&t) != method(&self.file_table)
+                });
+                if let Some(o) = o {
+                    err.place.set_arg = Some(o.arg.clone());
+                }
+            }
+            return err;
         }
         let mut table = self.file_table.clone();
         for o in &self.overrides {
@@ -254,7 +266,7 @@ impl SceneSource {
         let valid = |t: &toml::Table| {
             t.clone()
                 .try_into::<S>()
-                .is_ok_and(|s| s.validate().is_ok())
+                .is_ok_and(|s| validate_all(&s).is_ok())
         };
         let mut table = self.file_table.clone();
         if self.overrides.is_empty() || !valid(&table) {
@@ -279,6 +291,12 @@ impl SceneSource {
             None => err.place.at = find_key(&self.text, field),
         }
     }
+}
+
+/// The method's own rules, then the shared ones.
+fn validate_all<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
+    s.validate()?;
+    super::common::validate_common(s)
 }
 
 /// `sims::scene::load_file`: read, override, type and validate a scene.
