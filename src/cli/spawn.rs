@@ -23,7 +23,10 @@ impl TalusProcess {
         })
     }
 
-    /// Run one scene to completion; `Err` says why, from the run's `error: …` line.
+    /// Run one scene to completion; `Err` says why, from the run's `error: …` line. A run
+    /// directory left with checkpoints by an interrupted or killed run is resumed
+    /// (`talus run --resume`); if the resume is refused (e.g. the scene changed since), the
+    /// scene is run afresh.
     pub fn run(
         &self,
         scene: &Path,
@@ -31,14 +34,29 @@ impl TalusProcess {
         run_dir: &Path,
         log: &Path,
     ) -> Result<(), String> {
-        let file = std::fs::File::create(log)
-            .map_err(|e| format!("cannot create {}: {e}", log.display()))?;
-        let err = file.try_clone().map_err(|e| e.to_string())?;
+        let has_checkpoints = std::fs::read_dir(run_dir.join("checkpoints"))
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(false);
+        if has_checkpoints {
+            let mut cmd = Command::new(&self.exe);
+            cmd.arg("run").arg("--resume").arg(run_dir);
+            if self.spawn(cmd, log).is_ok() {
+                return Ok(());
+            }
+        }
         let mut cmd = Command::new(&self.exe);
         cmd.arg("run").arg(scene).arg("--out").arg(run_dir);
         for s in sets {
             cmd.arg("--set").arg(s);
         }
+        self.spawn(cmd, log)
+    }
+
+    /// Start `cmd` (+ `--quiet --threads T`) with its output in `log` and wait for it.
+    fn spawn(&self, mut cmd: Command, log: &Path) -> Result<(), String> {
+        let file = std::fs::File::create(log)
+            .map_err(|e| format!("cannot create {}: {e}", log.display()))?;
+        let err = file.try_clone().map_err(|e| e.to_string())?;
         let status = cmd
             .arg("--quiet")
             .arg("--threads")
