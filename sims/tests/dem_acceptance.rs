@@ -18,6 +18,49 @@ fn preset(name: &str) -> DemScene {
     s
 }
 
+/// The settled column of the quick preset (issue 4 "a flat top at the initial height"): the
+/// straightedge levelling leaves no grain top above h_i, and every profile bin away from the
+/// wall (r < r_i − d) has its highest grain top within one grain radius below h_i, so the
+/// column starts flat at h_i (measured top = highest top per bin, docs/run-directory.md).
+/// Porosity 0.42 ± 0.02 in the interior sample (away from floor, wall and top, where a
+/// poured packing is looser: the wall effect).
+#[test]
+fn quick_dem_a055_packing_is_level_at_h_i() {
+    let s = preset("quick-dem-a0.55.toml");
+    let opts = SetupOptions {
+        cache_dir: Some(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("talus-cache")),
+    };
+    let sim = DemSimulation::new(&s, &opts).unwrap();
+    let (r_i, h_i) = (s.geometry.r_i_m, s.geometry.h_i_m());
+    let v = sim.view();
+    let radius = v.radius.unwrap();
+    let top = v
+        .position
+        .iter()
+        .zip(radius)
+        .map(|(p, r)| p[2] + r)
+        .fold(0.0, f64::max);
+    assert!(top <= h_i, "a grain top {top} stands above h_i = {h_i}");
+    let d = s.material.diameter_m;
+    let prof = deposit_profile(&v, r_i, d);
+    let rep = *sim.packing_report();
+    eprintln!("quick-dem-a0.55 packing: {rep:?}, bins h/h_i: {:?}", prof.h_m.iter().map(|h| h / h_i).collect::<Vec<_>>());
+    for k in 0..prof.h_m.len() {
+        if prof.r_centre(k) + 0.5 * prof.bin_m < r_i - d {
+            assert!(
+                prof.h_m[k] >= h_i - 0.5 * d,
+                "bin {k}: top {} more than a grain radius below h_i = {h_i}",
+                prof.h_m[k]
+            );
+        }
+    }
+    assert!(
+        (rep.porosity.interior - 0.42).abs() <= 0.02,
+        "interior porosity {}",
+        rep.porosity.interior
+    );
+}
+
 /// Ignored by default (measured 102 s on the shared, loaded 2-core machine): run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
 /// Known state: the run completes (t_f = 0.201 s) but h_f/r_i = 0.608 (the column's measured

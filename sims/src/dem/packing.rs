@@ -6,7 +6,13 @@
 //! gravity with the scene's contact law (deposition friction may differ). The packing is
 //! settled once every grain had time to fall from the top of the lattice and the kinetic
 //! energy (translational + rotational) is below `settle_ke_fraction` × the potential
-//! energy. Grains with centres above h_i are then removed and the rest set at rest.
+//! energy. The top is then levelled like a straightedge drawn across the rim at h_i: every
+//! grain that reaches above h_i (top z + R > h_i, not only its centre) is removed, and the
+//! rest set at rest. So no grain stands above h_i and the measured top (highest grain top
+//! per bin, `docs/run-directory.md`) lies within a grain radius below h_i; a centre rule
+//! would leave tops up to R above h_i (0.07 r_i for the quick preset's d = 0.8 mm grains).
+//! The cost is a looser top half-layer, so the bulk porosity 1 − ΣV/(π r_i² h_i) exceeds
+//! the interior one by about (1 − n) R / h_i.
 
 use super::grains::Grains;
 use super::rng::{fnv1a64, SplitMix64};
@@ -32,33 +38,146 @@ pub struct Packing {
 /// Porosities of a column of radius `r_i`, height `h_i`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Porosity {
-    /// 1 − Σ V_grain / (π r_i² h_i).
+    /// 1 − Σ V_grain / (π r_i² h_i): includes the looser layers at the wall, the floor and
+    /// the levelled top, so it exceeds the packing's own porosity in a column only a few
+    /// grains across.
     pub bulk: f64,
-    /// Centre counting inside r < r_i − 2 d̄, d̄ < z < h_i − 2 d̄ (away from walls and top;
-    /// unbiased for a homogeneous packing).
+    /// The packing's porosity (what PFC's measurement spheres report): the void fraction of
+    /// the interior r < r_i − d̄, d̄ < z < h_i − d̄, from quasi-random points tested
+    /// against the spheres (exact up to sampling, whatever the layering). NaN when that
+    /// region is empty.
     pub interior: f64,
 }
+
+/// Most sample points of [`porosity`]'s interior estimate (bounds its cost).
+const MAX_SAMPLES: f64 = 2.0e6;
 
 pub fn porosity(pos: &[V3], radius: &[f64], r_i: f64, h_i: f64) -> Porosity {
     let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
     let v_col = std::f64::consts::PI * r_i * r_i * h_i;
     let solid: f64 = radius.iter().map(|&r| vol(r)).sum();
     let d = 2.0 * radius.iter().sum::<f64>() / radius.len().max(1) as f64;
-    let (rs, z0, z1) = (r_i - 2.0 * d, d, h_i - 2.0 * d);
-    let inner: f64 = pos
-        .iter()
-        .zip(radius)
-        .filter(|(p, _)| p[0] * p[0] + p[1] * p[1] < rs * rs && p[2] > z0 && p[2] < z1)
-        .map(|(_, &r)| vol(r))
-        .sum();
-    let v_in = std::f64::consts::PI * rs * rs * (z1 - z0);
     Porosity {
         bulk: 1.0 - solid / v_col,
-        interior: if v_in > 0.0 {
-            1.0 - inner / v_in
-        } else {
-            f64::NAN
-        },
+        interior: sampled_void_fraction(pos, radius, r_i - d, d, h_i - d),
+    }
+}
+
+/// Void fraction of the cylinder r < `rs`, `z0` < z < `z1` from a regular grid of points
+/// (about one per (d̄/8)³), each tested against the spheres of its 3×3×3 cell block.
+fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) -> f64 {
+    let r_max = radius.iter().cloned().fold(0.0, f64::max);
+    if rs <= 0.0 || z1 <= z0 || r_max <= 0.0 {
+        return f64::NAN;
+    }
+    let v = std::f64::consts::PI * rs * rs * (z1 - z0);
+    let d = 2.0 * radius.iter().sum::<f64>() / radius.len() as f64;
+    let h = (d / 8.0).max((v / MAX_SAMPLES).cbrt());
+    // Cells of edge 2 R_max over the box around the region (grains outside it ignored).
+    let c = 2.0 * r_max;
+    let lo = [-rs - c, -rs - c, z0 - c];
+    let dims = [
+        ((2.0 * rs + 2.0 * c) / c).ceil() as usize + 1,
+        ((2.0 * rs + 2.0 * c) / c).ceil() as usize + 1,
+        ((z1 - z0 + 2.0 * c) / c).ceil() as usize + 1,
+    ];
+    let cell = |p: &V3| -> Option<usize> {
+        let mut k = [0usize; 3];
+        for a in 0..3 {
+            let f = ((p[a] - lo[a]) / c).floor();
+            if f < 0.0 || f >= dims[a] as f64 {
+                return None;
+            }
+            k[a] = f as usize;
+        }
+        Some((k[2] * dims[1] + k[1]) * dims[0] + k[0])
+    };
+    let n_cells = dims[0] * dims[1] * dims[2];
+    let mut start = vec![0usize; n_cells + 1];
+    for p in pos {
+        if let Some(k) = cell(p) {
+            start[k + 1] += 1;
+        }
+    }
+    for k in 0..n_cells {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0usize; start[n_cells]];
+    for (i, p) in pos.iter().enumerate() {
+        if let Some(k) = cell(p) {
+            members[fill[k]] = i;
+            fill[k] += 1;
+        }
+    }
+    // Quasi-random points of the R3 sequence (Roberts 2018: additive recurrence with
+    // 1/φ₃ᵏ, φ₃ the plastic number) over the box: low discrepancy, and unlike a regular grid
+    // never commensurate with a lattice packing (no aliasing).
+    let g = 1.220_744_084_605_759_5_f64;
+    let alpha = [1.0 / g, 1.0 / (g * g), 1.0 / (g * g * g)];
+    let n_box = (4.0 * rs * rs * (z1 - z0) / (h * h * h)).ceil() as u64;
+    let (mut inside, mut total) = (0u64, 0u64);
+    for m in 0..n_box {
+        let u = |a: usize| (0.5 + m as f64 * alpha[a]).fract();
+        let (x, y, z) = (rs * (2.0 * u(0) - 1.0), rs * (2.0 * u(1) - 1.0), z0 + (z1 - z0) * u(2));
+        if x * x + y * y >= rs * rs {
+            continue;
+        }
+        total += 1;
+        let k = [
+            ((x - lo[0]) / c) as usize,
+            ((y - lo[1]) / c) as usize,
+            ((z - lo[2]) / c) as usize,
+        ];
+        let hit = (k[2] - 1..=k[2] + 1).any(|kz| {
+            (k[1] - 1..=k[1] + 1).any(|ky| {
+                (k[0] - 1..=k[0] + 1).any(|kx| {
+                    let q = (kz * dims[1] + ky) * dims[0] + kx;
+                    members[start[q]..start[q + 1]].iter().any(|&i| {
+                        let p = pos[i];
+                        let r = radius[i];
+                        (p[0] - x).powi(2) + (p[1] - y).powi(2) + (p[2] - z).powi(2) < r * r
+                    })
+                })
+            })
+        });
+        inside += hit as u64;
+    }
+    if total == 0 {
+        return f64::NAN;
+    }
+    1.0 - inside as f64 / total as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A simple-cubic lattice of touching spheres has solid fraction π/6 exactly, so its
+    /// porosity is 1 − π/6 = 0.4764 (sampling error well below 0.005 at d/8 spacing over
+    /// thousands of cells).
+    #[test]
+    fn sampled_porosity_of_a_cubic_lattice() {
+        let (d, r_i, h_i) = (1.0e-3, 10.0e-3, 10.0e-3);
+        let mut pos = Vec::new();
+        for k in 0..10 {
+            for j in -10..10 {
+                for i in -10..10 {
+                    pos.push([
+                        (i as f64 + 0.5) * d,
+                        (j as f64 + 0.5) * d,
+                        (k as f64 + 0.5) * d,
+                    ]);
+                }
+            }
+        }
+        let radius = vec![0.5 * d; pos.len()];
+        let p = porosity(&pos, &radius, r_i, h_i);
+        let exact = 1.0 - std::f64::consts::PI / 6.0;
+        assert!((p.interior - exact).abs() < 5e-3, "{p:?} vs {exact}");
+        // No grains: all void; a region too thin: NaN.
+        assert_eq!(sampled_void_fraction(&pos[..0], &radius[..0], 1.0, 0.0, 1.0).is_nan(), true);
+        assert!(porosity(&pos, &radius, r_i, 1.5 * d).interior.is_nan());
     }
 }
 
@@ -157,7 +276,7 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
         .pos
         .iter()
         .zip(&g.radius)
-        .filter(|(p, _)| p[2] <= h_i)
+        .filter(|(p, r)| p[2] + *r <= h_i)
         .map(|(p, r)| (*p, *r))
         .collect();
     Ok(Packing {
@@ -169,7 +288,7 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
 }
 
 /// Bump when the pluviation or the file layout changes.
-const CACHE_FORMAT: u32 = 1;
+const CACHE_FORMAT: u32 = 2;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
