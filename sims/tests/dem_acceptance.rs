@@ -44,7 +44,10 @@ fn quick_dem_a055_packing_is_level_at_h_i() {
     let d = s.material.diameter_m;
     let prof = deposit_profile(&v, r_i, d);
     let rep = *sim.packing_report();
-    eprintln!("quick-dem-a0.55 packing: {rep:?}, bins h/h_i: {:?}", prof.h_m.iter().map(|h| h / h_i).collect::<Vec<_>>());
+    eprintln!(
+        "quick-dem-a0.55 packing: {rep:?}, bins h/h_i: {:?}",
+        prof.h_m.iter().map(|h| h / h_i).collect::<Vec<_>>()
+    );
     for k in 0..prof.h_m.len() {
         if prof.r_centre(k) + 0.5 * prof.bin_m < r_i - d {
             assert!(

@@ -135,7 +135,7 @@ fn hard_cases_are_stable() {
 use talus_sims::dem::DemScene;
 
 /// Pluviation: the same seed gives the same packing, the second setup reads the cache, and
-/// the settled porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).
+/// the settled interior porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).
 #[test]
 fn pluviated_column_porosity_and_cache() {
     let d = 1e-3;
@@ -154,10 +154,12 @@ fn pluviated_column_porosity_and_cache() {
     let a = DemSimulation::new(&s, &opts).unwrap();
     let r = *a.packing_report();
     assert!(!r.from_cache);
-    // The column's porosity 1 − N V_grain / (π r_i² h_i) (what N is computed from); the
-    // interior sample (a few hundred grains here, ±0.05 noise) must not be looser.
-    assert!((r.porosity.bulk - 0.42).abs() < 0.02, "{r:?}");
-    assert!(r.porosity.interior < r.porosity.bulk + 0.02, "{r:?}");
+    // The packing's porosity (the void fraction sampled in the interior, what the paper's
+    // n = 0.42 is taken to be) is 0.42 ± 0.02; the bulk porosity over π r_i² h_i includes the
+    // looser wall, floor and levelled-top layers, so it is larger (about (1 − n) R / h_i
+    // from the top half-layer alone).
+    assert!((r.porosity.interior - 0.42).abs() < 0.02, "{r:?}");
+    assert!(r.porosity.bulk > r.porosity.interior, "{r:?}");
     let b = DemSimulation::new(&s, &opts).unwrap();
     assert!(b.packing_report().from_cache);
     assert_eq!(a.view().position, b.view().position);

@@ -63,12 +63,12 @@ pub fn pair_pass<const ROT: bool, const HIST: bool>(
         let n = scale(d, 1.0 / dist);
         let mut v_rel = sub(g.vel[i], g.vel[j]);
         let mut w_rel = [0.0; 3];
-        let mut i_eff = 0.0;
+        let mut inv_i_sum = 0.0;
         if ROT {
             let (wi, wj) = (g.omega[i], g.omega[j]);
             v_rel = add(v_rel, cross(add(scale(wi, ri), scale(wj, rj)), n));
             w_rel = sub(wi, wj);
-            i_eff = 1.0 / (g.inv_inertia[i] + g.inv_inertia[j]);
+            inv_i_sum = g.inv_inertia[i] + g.inv_inertia[j];
         }
         let c = ContactKinematics {
             n,
@@ -77,7 +77,7 @@ pub fn pair_pass<const ROT: bool, const HIST: bool>(
             w_rel,
             m_eff: 1.0 / (g.inv_mass[i] + g.inv_mass[j]),
             r_eff: ri * rj / rs,
-            i_eff,
+            inv_i_sum,
         };
         let f: ContactForce = law.evaluate(&c, dt, h);
         o.force = f.force;
@@ -115,11 +115,11 @@ fn wall_contact<const ROT: bool>(
     let r = g.radius[i];
     let mut v_rel = sub(g.vel[i], v_w);
     let mut w = [0.0; 3];
-    let mut i_eff = 0.0;
+    let mut inv_i_sum = 0.0;
     if ROT {
         w = g.omega[i];
         v_rel = add(v_rel, cross(scale(w, r), n));
-        i_eff = 1.0 / g.inv_inertia[i];
+        inv_i_sum = g.inv_inertia[i];
     }
     let c = ContactKinematics {
         n,
@@ -128,7 +128,7 @@ fn wall_contact<const ROT: bool>(
         w_rel: w,
         m_eff: g.mass[i],
         r_eff: r,
-        i_eff,
+        inv_i_sum,
     };
     let f = law.evaluate(&c, dt, h);
     let t = if ROT {

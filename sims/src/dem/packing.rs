@@ -119,7 +119,11 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
     let (mut inside, mut total) = (0u64, 0u64);
     for m in 0..n_box {
         let u = |a: usize| (0.5 + m as f64 * alpha[a]).fract();
-        let (x, y, z) = (rs * (2.0 * u(0) - 1.0), rs * (2.0 * u(1) - 1.0), z0 + (z1 - z0) * u(2));
+        let (x, y, z) = (
+            rs * (2.0 * u(0) - 1.0),
+            rs * (2.0 * u(1) - 1.0),
+            z0 + (z1 - z0) * u(2),
+        );
         if x * x + y * y >= rs * rs {
             continue;
         }
@@ -176,7 +180,10 @@ mod tests {
         let exact = 1.0 - std::f64::consts::PI / 6.0;
         assert!((p.interior - exact).abs() < 5e-3, "{p:?} vs {exact}");
         // No grains: all void; a region too thin: NaN.
-        assert_eq!(sampled_void_fraction(&pos[..0], &radius[..0], 1.0, 0.0, 1.0).is_nan(), true);
+        assert_eq!(
+            sampled_void_fraction(&pos[..0], &radius[..0], 1.0, 0.0, 1.0).is_nan(),
+            true
+        );
         assert!(porosity(&pos, &radius, r_i, 1.5 * d).interior.is_nan());
     }
 }

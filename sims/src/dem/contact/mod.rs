@@ -70,8 +70,9 @@ pub struct ContactKinematics {
     pub m_eff: f64,
     /// R_i R_j / (R_i + R_j) (R_i for a wall).
     pub r_eff: f64,
-    /// Reduced moment of inertia about the contact for the rolling limiter.
-    pub i_eff: f64,
+    /// 1/I_i + 1/I_j (1/I_i for a wall): the inverse reduced moment of inertia for the
+    /// rolling limiter (kept as the sum so that the pair loop divides only when rolling is on).
+    pub inv_i_sum: f64,
 }
 
 /// Result of one contact evaluation, on grain i.
@@ -83,8 +84,6 @@ pub struct ContactForce {
     pub tangential: V3,
     /// Rolling torque on i (j gets the opposite).
     pub rolling_torque: V3,
-    /// Elastic energy stored in the springs [J].
-    pub elastic_j: f64,
 }
 
 impl ContactLaw {
@@ -115,16 +114,14 @@ impl ContactLaw {
 
     /// Evaluate the law for one touching contact (`overlap` > 0), updating the tangential
     /// spring `history` (force on i, rotated into the current tangent plane) in place.
-    #[inline]
+    /// Inlined into the pair and wall loops so the enum matches fold into the loop.
+    #[inline(always)]
     pub fn evaluate(&self, c: &ContactKinematics, dt: f64, history: &mut V3) -> ContactForce {
         let v_n = dot(c.v_rel, c.n);
         let v_t = sub(c.v_rel, scale(c.n, v_n));
         // Normal: spring plus dashpot, both pushing i away from j (−n).
-        let (f_spring, elastic_n) = match self.normal {
-            NormalModel::Linear { k_n } => (
-                linear::linear_normal_force(k_n, c.overlap),
-                0.5 * k_n * c.overlap * c.overlap,
-            ),
+        let f_spring = match self.normal {
+            NormalModel::Linear { k_n } => linear::linear_normal_force(k_n, c.overlap),
         };
         let (eta_n, eta_t) = match self.damping {
             DampingModel::None => (0.0, 0.0),
@@ -139,7 +136,6 @@ impl ContactLaw {
         let f_n = f_spring + eta_n * v_n;
         let mut out = ContactForce {
             force: scale(c.n, -f_n),
-            elastic_j: elastic_n,
             ..Default::default()
         };
         if let TangentialModel::LinearHistory { k_s, mu } = self.tangential {
@@ -162,14 +158,13 @@ impl ContactLaw {
             *history = fs;
             out.force = add(out.force, ft);
             out.tangential = ft;
-            out.elastic_j += 0.5 * norm2(fs) / k_s;
         }
         if let RollingModel::ConstantTorque { mu_r } = self.rolling {
             let w2 = norm2(c.w_rel);
             if w2 > 0.0 {
                 let w = w2.sqrt();
                 // Limit: the torque may at most stop ω_rel in this step (no reversal).
-                let m = (mu_r * c.r_eff * f_n.max(0.0)).min(c.i_eff * w / dt);
+                let m = (mu_r * c.r_eff * f_n.max(0.0)).min(w / (dt * c.inv_i_sum));
                 out.rolling_torque = scale(c.w_rel, -m / w);
             }
         }
@@ -204,7 +199,7 @@ mod tests {
             w_rel: [0.0; 3],
             m_eff: 1.0,
             r_eff: 0.1,
-            i_eff: 0.004,
+            inv_i_sum: 250.0,
         }
     }
 
