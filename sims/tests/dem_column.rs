@@ -156,8 +156,7 @@ fn pluviated_column_porosity_and_cache() {
     assert!(!r.from_cache);
     // The packing's porosity (the void fraction sampled in the interior, what the paper's
     // n = 0.42 is taken to be) is 0.42 ± 0.02; the bulk porosity over π r_i² h_i includes the
-    // looser wall, floor and levelled-top layers, so it is larger (about (1 − n) R / h_i
-    // from the top half-layer alone).
+    // looser wall, floor and levelled-top layers, so it is larger.
     assert!((r.porosity.interior - 0.42).abs() < 0.02, "{r:?}");
     assert!(r.porosity.bulk > r.porosity.interior, "{r:?}");
     let b = DemSimulation::new(&s, &opts).unwrap();
@@ -165,4 +164,26 @@ fn pluviated_column_porosity_and_cache() {
     assert_eq!(a.view().position, b.view().position);
     std::fs::remove_dir_all(dir).ok();
     eprintln!("pluviated column: {r:?}");
+    // Levelled at h_i (centres ≤ h_i − R/2, packing.rs): no grain top above h_i + R/2, and the
+    // measured top (highest grain top per radial bin of one d) of every bin clear of the wall
+    // lies within one grain radius of h_i, so the column starts flat at its initial height.
+    let (r_i, h_i) = (s.geometry.r_i_m, s.geometry.h_i_m());
+    let v = a.view();
+    let tops = v
+        .position
+        .iter()
+        .zip(v.radius.unwrap())
+        .map(|(p, r)| p[2] + r);
+    assert!(tops.fold(0.0, f64::max) <= h_i + 0.25 * d + 1e-12);
+    let prof = talus_sims::observables::deposit_profile(&v, r_i, d);
+    let h: Vec<f64> = prof.h_m.iter().map(|h| h / h_i).collect();
+    eprintln!("top per bin / h_i: {h:?}");
+    for (k, &hk) in prof.h_m.iter().enumerate() {
+        if prof.r_centre(k) + 0.5 * d < r_i - d {
+            assert!(
+                (hk - h_i).abs() <= 0.5 * d,
+                "bin {k}: top {hk} m, h_i = {h_i} m"
+            );
+        }
+    }
 }

@@ -6,13 +6,18 @@
 //! gravity with the scene's contact law (deposition friction may differ). The packing is
 //! settled once every grain had time to fall from the top of the lattice and the kinetic
 //! energy (translational + rotational) is below `settle_ke_fraction` × the potential
-//! energy. The top is then levelled like a straightedge drawn across the rim at h_i: every
-//! grain that reaches above h_i (top z + R > h_i, not only its centre) is removed, and the
-//! rest set at rest. So no grain stands above h_i and the measured top (highest grain top
-//! per bin, `docs/run-directory.md`) lies within a grain radius below h_i; a centre rule
-//! would leave tops up to R above h_i (0.07 r_i for the quick preset's d = 0.8 mm grains).
-//! The cost is a looser top half-layer, so the bulk porosity 1 − ΣV/(π r_i² h_i) exceeds
-//! the interior one by about (1 − n) R / h_i.
+//! energy. The top is then levelled: every grain whose centre lies above h_i − R/2 is
+//! removed (R its radius) and the rest set at rest. Why there and not at the centre (z ≤ h_i)
+//! or the top (z + R ≤ h_i): grains with centres spread below a cut z_c hold the solid volume
+//! of a column levelled at z_c, while their tops (what the profile measures, highest top
+//! per bin, `docs/run-directory.md`) reach z_c + R. A centre cut at h_i keeps the mass of
+//! π r_i² h_i but leaves tops up to R above h_i (0.07 r_i for d = 0.8 mm: the measured
+//! h_f/r_i = 0.608 for a = 0.55); a straightedge at h_i (z + R ≤ h_i) leaves the tops at h_i
+//! but takes half a grain layer of mass off and, in a narrow centre bin, measured tops a
+//! full R low (0.495 r_i for d = 0.6 mm). The cut at h_i − R/2 puts both the
+//! volume-equivalent height and the highest tops within R/2 of h_i. The bulk porosity
+//! 1 − ΣV/(π r_i² h_i) then exceeds the interior one by the wall and floor layers and
+//! about (1 − n) R / (2 h_i) from the top.
 
 use super::grains::Grains;
 use super::rng::{fnv1a64, SplitMix64};
@@ -283,7 +288,7 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
         .pos
         .iter()
         .zip(&g.radius)
-        .filter(|(p, r)| p[2] + *r <= h_i)
+        .filter(|(p, r)| p[2] + 0.5 * *r <= h_i)
         .map(|(p, r)| (*p, *r))
         .collect();
     Ok(Packing {
@@ -295,7 +300,7 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
 }
 
 /// Bump when the pluviation or the file layout changes.
-const CACHE_FORMAT: u32 = 2;
+const CACHE_FORMAT: u32 = 3;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
