@@ -158,41 +158,6 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
     1.0 - inside as f64 / total as f64
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A simple-cubic lattice of touching spheres has solid fraction π/6 exactly, so its
-    /// porosity is 1 − π/6 = 0.4764 (sampling error well below 0.005 at d/8 spacing over
-    /// thousands of cells).
-    #[test]
-    fn sampled_porosity_of_a_cubic_lattice() {
-        let (d, r_i, h_i) = (1.0e-3, 10.0e-3, 10.0e-3);
-        let mut pos = Vec::new();
-        for k in 0..10 {
-            for j in -10..10 {
-                for i in -10..10 {
-                    pos.push([
-                        (i as f64 + 0.5) * d,
-                        (j as f64 + 0.5) * d,
-                        (k as f64 + 0.5) * d,
-                    ]);
-                }
-            }
-        }
-        let radius = vec![0.5 * d; pos.len()];
-        let p = porosity(&pos, &radius, r_i, h_i);
-        let exact = 1.0 - std::f64::consts::PI / 6.0;
-        assert!((p.interior - exact).abs() < 5e-3, "{p:?} vs {exact}");
-        // No grains: all void; a region too thin: NaN.
-        assert_eq!(
-            sampled_void_fraction(&pos[..0], &radius[..0], 1.0, 0.0, 1.0).is_nan(),
-            true
-        );
-        assert!(porosity(&pos, &radius, r_i, 1.5 * d).interior.is_nan());
-    }
-}
-
 /// Rain and settle the scene's column (no cache).
 pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
     let m = &s.material;
@@ -395,4 +360,36 @@ fn read_cache(path: &Path) -> Result<Packing, SetupError> {
         from_cache: true,
         settle_time_s: f64_at(20),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A simple-cubic lattice of touching spheres has solid fraction π/6 exactly, so its
+    /// porosity is 1 − π/6 = 0.4764 (sampling error well below 0.005 at d/8 spacing over
+    /// thousands of cells).
+    #[test]
+    fn sampled_porosity_of_a_cubic_lattice() {
+        let (d, r_i, h_i) = (1.0e-3, 10.0e-3, 10.0e-3);
+        let mut pos = Vec::new();
+        for k in 0..10 {
+            for j in -10..10 {
+                for i in -10..10 {
+                    pos.push([
+                        (i as f64 + 0.5) * d,
+                        (j as f64 + 0.5) * d,
+                        (k as f64 + 0.5) * d,
+                    ]);
+                }
+            }
+        }
+        let radius = vec![0.5 * d; pos.len()];
+        let p = porosity(&pos, &radius, r_i, h_i);
+        let exact = 1.0 - std::f64::consts::PI / 6.0;
+        assert!((p.interior - exact).abs() < 5e-3, "{p:?} vs {exact}");
+        // No grains: all void; a region too thin: NaN.
+        assert!(sampled_void_fraction(&pos[..0], &radius[..0], 1.0, 0.0, 1.0).is_nan());
+        assert!(porosity(&pos, &radius, r_i, 1.5 * d).interior.is_nan());
+    }
 }
