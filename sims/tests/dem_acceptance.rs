@@ -18,10 +18,15 @@ fn preset(name: &str) -> DemScene {
     s
 }
 
-/// Ignored by default (measured 102 s on the shared, loaded 2-core machine): run with
+/// Ignored by default: measured 243 s (first run, pluviation ~100 s of it) on the shared
+/// 2-core machine at load ~11; far over the ~60 s a CI test may take. Run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
-/// Known state: the run completes (t_f = 0.201 s) but h_f/r_i = 0.608 (the column's measured
-/// top, grain tops of d = 0.8 mm grains, is already 0.608 r_i at t = 0) and α_r = 31.5°.
+/// Known state (d = 0.6 mm, centres levelled at h_i − R/2): the run completes (t_f = 0.151 s,
+/// 1,500 grains, zero escapes) with h_f/r_i = 0.561 (passes) and r_f/r_i = 1.42, but
+/// α_r = 39.7° over 4 bins (fails 20°–30°). The repose window [1.5 d, 0.85 h_f] sees only
+/// the steep shoulder; the thin tail is below 1.5 d. With a straightedge at h_i instead, the
+/// same preset gave α_r = 23.8° (3 bins) but h_f/r_i = 0.493: at r_i/d = 9.5 the fit is at
+/// grain-scale noise (the paper has r_i/d = 17.75).
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {
