@@ -18,10 +18,15 @@ fn preset(name: &str) -> DemScene {
     s
 }
 
-/// Ignored by default (measured 102 s on the shared, loaded 2-core machine): run with
+/// Ignored by default: measured 243 s (first run, pluviation ~100 s of it) on the shared
+/// 2-core machine at load ~11; far over the ~60 s a CI test may take. Run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
-/// Known state: the run completes (t_f = 0.201 s) but h_f/r_i = 0.608 (the column's measured
-/// top, grain tops of d = 0.8 mm grains, is already 0.608 r_i at t = 0) and α_r = 31.5°.
+/// Known state (d = 0.6 mm, centres levelled at h_i − R/2): the run completes (t_f = 0.151 s,
+/// 1,500 grains, zero escapes) with h_f/r_i = 0.561 (passes) and r_f/r_i = 1.42, but
+/// α_r = 39.7° over 4 bins (fails 20°–30°). The repose window [1.5 d, 0.85 h_f] sees only
+/// the steep shoulder; the thin tail is below 1.5 d. With a straightedge at h_i instead, the
+/// same preset gave α_r = 23.8° (3 bins) but h_f/r_i = 0.493: at r_i/d = 9.5 the fit is at
+/// grain-scale noise (the paper has r_i/d = 17.75).
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {
@@ -31,12 +36,36 @@ fn quick_dem_a055_deposit() {
         cache_dir: Some(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("talus-cache")),
     };
     let mut sim = DemSimulation::new(&s, &opts).unwrap();
+    let r_i = s.geometry.r_i_m;
+    let (h_i, d) = (s.geometry.h_i_m(), s.material.diameter_m);
+    // The levelled column (packing.rs): no top above h_i + R/2, every bin clear of the wall
+    // with its highest top within one grain radius of h_i.
+    let v = sim.view();
+    let top = v
+        .position
+        .iter()
+        .zip(v.radius.unwrap())
+        .map(|(p, r)| p[2] + r);
+    assert!(top.fold(0.0, f64::max) <= h_i + 0.25 * d + 1e-12);
+    let prof0 = deposit_profile(&v, r_i, d);
+    eprintln!(
+        "quick-dem-a0.55 packing: {:?}; top per bin / h_i: {:?}",
+        sim.packing_report(),
+        prof0.h_m.iter().map(|h| h / h_i).collect::<Vec<_>>()
+    );
+    for (k, &hk) in prof0.h_m.iter().enumerate() {
+        if prof0.r_centre(k) + 0.5 * d < r_i - d {
+            assert!(
+                (hk - h_i).abs() <= 0.5 * d,
+                "bin {k}: top {hk} m, h_i = {h_i} m"
+            );
+        }
+    }
     let e_pi = sim.energies().potential_j;
     let rule = StopRule::from_spec(&s.stop, &s.geometry);
     let out = run_to_completion(&mut sim, &rule, e_pi).unwrap();
     assert!(out.reason.is_complete(), "{:?}", out.reason);
-    let r_i = s.geometry.r_i_m;
-    let prof = deposit_profile(&sim.view(), r_i, s.material.diameter_m);
+    let prof = deposit_profile(&sim.view(), r_i, d);
     let dep = Deposit::from_profile(&prof).unwrap();
     eprintln!(
         "quick-dem-a0.55: {:?} {:?} t_f = {} s, {:.1} s wall-clock, h_f/r_i = {:.3}",
