@@ -1,7 +1,6 @@
 //! Acceptance of the quick SPH presets (issue 3), run to the §3.1 stop with the shared
-//! runner and measured with the shared observables. Each run takes minutes on a loaded
-//! 2-core machine, so they are `#[ignore]`d: `cargo test --release -p talus-sims --test
-//! sph_presets -- --ignored`.
+//! runner and measured with the shared observables. Measured on the 2-core machine (load ~2):
+//! quick-sph-a0.55 47 s and quick-sph-a2 31 s with 2 threads, so they run in CI.
 
 use talus_sims::observables::{deposit_profile, Deposit};
 use talus_sims::runner::{run_to_completion, StopRule};
@@ -25,7 +24,6 @@ fn run(toml_text: &str) -> (SphScene, Deposit) {
 /// a = 0.55: a truncated cone that keeps its height, h_f/r_i = 0.55 ± 0.03 (theory Eq. 21a:
 /// h_f = h_i), with a repose angle of 22°–28° (paper: 25.0 ± 0.5°).
 #[test]
-#[ignore = "minutes on 2 cores"]
 fn quick_a0_55_is_a_truncated_cone() {
     let (s, d) = run(include_str!("../../scenes/quick-sph-a0.55.toml"));
     let h = d.h_f_m / s.geometry.r_i_m;
@@ -39,7 +37,6 @@ fn quick_a0_55_is_a_truncated_cone() {
 
 /// a = 2: a cone lower than the column (theory Eq. 22a corrected: h_f/r_i = 1.09 < 2).
 #[test]
-#[ignore = "minutes on 2 cores"]
 fn quick_a2_is_a_cone_below_the_initial_height() {
     let (s, d) = run(include_str!("../../scenes/quick-sph-a2.toml"));
     assert!(d.h_f_m < s.geometry.h_i_m(), "h_f = {} m", d.h_f_m);
