@@ -15,6 +15,7 @@ pub fn quick() -> &'static [(&'static str, &'static str)] {
     &[
         preset!("quick-sph-a0.55"),
         preset!("quick-sph-a2"),
+        preset!("quick-sph-a5.5"),
         preset!("quick-dem-a0.55"),
         preset!("quick-dem-a2"),
     ]
