@@ -24,9 +24,9 @@ impl TalusProcess {
     }
 
     /// Run one scene to completion; `Err` says why, from the run's `error: …` line. A run
-    /// directory left with checkpoints by an interrupted or killed run is resumed
-    /// (`talus run --resume`); if the resume is refused (e.g. the scene changed since), the
-    /// scene is run afresh.
+    /// directory left with checkpoints by an interrupted or killed run of this same scene
+    /// (its scene.toml is the scene as this sweep would run it) is resumed (`talus run
+    /// --resume`); otherwise, or if the resume fails, the scene is run afresh.
     pub fn run(
         &self,
         scene: &Path,
@@ -37,7 +37,7 @@ impl TalusProcess {
         let has_checkpoints = std::fs::read_dir(run_dir.join("checkpoints"))
             .map(|mut d| d.next().is_some())
             .unwrap_or(false);
-        if has_checkpoints {
+        if has_checkpoints && same_scene(scene, sets, run_dir) {
             let mut cmd = Command::new(&self.exe);
             cmd.arg("run").arg("--resume").arg(run_dir);
             if self.spawn(cmd, log).is_ok() {
@@ -100,5 +100,57 @@ pub fn print_event(e: &Event) {
             };
             eprintln!("  [{done}/{total}] {name}: {what}");
         }
+    }
+}
+
+/// Whether `run_dir/scene.toml` is `scene` with `sets` as `talus run` would store it: a
+/// checkpoint of an older version of the scene must not be finished in its place.
+fn same_scene(scene: &Path, sets: &[String], run_dir: &Path) -> bool {
+    use talus_sims::scene::{Method, SceneSource};
+    let Ok(stored) = std::fs::read_to_string(run_dir.join("scene.toml")) else {
+        return false;
+    };
+    let Ok(source) = SceneSource::read(scene, sets) else {
+        return false;
+    };
+    let text = match source.method() {
+        Ok(Method::Sph) => source
+            .scene::<talus_sims::sph::SphScene>()
+            .map(|s| talus_sims::runner::scene_text(&s)),
+        Ok(Method::Dem) => source
+            .scene::<talus_sims::dem::DemScene>()
+            .map(|s| talus_sims::runner::scene_text(&s)),
+        Err(_) => return false,
+    };
+    text.is_ok_and(|t| t == stored)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_scene;
+    use std::path::PathBuf;
+
+    /// The run directory's scene.toml is recognised as the scene (with its --set values)
+    /// exactly when it is that scene as `talus run` stores it.
+    #[test]
+    fn only_the_same_scene_is_resumed() {
+        let scene =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/quick-sph-release-a2.toml");
+        let dir = std::env::temp_dir().join(format!("talus-same-scene-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sets = vec!["stop.max_steps=5".to_string()];
+        let s: talus_sims::sph::SphScene = talus_sims::scene::SceneSource::read(&scene, &sets)
+            .unwrap()
+            .scene()
+            .unwrap();
+        std::fs::write(dir.join("scene.toml"), talus_sims::runner::scene_text(&s)).unwrap();
+        assert!(same_scene(&scene, &sets, &dir));
+        assert!(!same_scene(&scene, &["stop.max_steps=6".to_string()], &dir));
+        assert!(!same_scene(&scene, &[], &dir));
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            !same_scene(&scene, &sets, &dir),
+            "no scene.toml: not the same run"
+        );
     }
 }

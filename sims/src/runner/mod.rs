@@ -6,5 +6,7 @@ pub mod progress;
 pub mod run;
 pub mod stop;
 
-pub use run::{resume_scene, run_scene, RunError, RunOptions, CHECKPOINTS_KEPT, DT_FLOOR_FRACTION};
+pub use run::{
+    resume_scene, run_scene, scene_text, RunError, RunOptions, CHECKPOINTS_KEPT, DT_FLOOR_FRACTION,
+};
 pub use stop::{run_to_completion, RunOutcome, StopReason, StopRule};

@@ -213,7 +213,7 @@ fn remove_stray_temporaries(dir: &Path) {
 }
 
 /// The scene as run, as TOML: stored as scene.toml, and hashed into every checkpoint.
-fn scene_text<S: SceneSpec>(scene: &S) -> String {
+pub fn scene_text<S: SceneSpec>(scene: &S) -> String {
     toml::to_string(scene).unwrap_or_else(|e| format!("# scene not serialisable: {e}\n"))
 }
 
