@@ -200,6 +200,15 @@ impl Plan {
                         })
                     })
                     .collect::<Result<Vec<_>, StudyError>>()?;
+                let mut sets = sets;
+                // A slower wall needs proportionally longer to leave the deposit: a scene's own
+                // safety limit (sized for its own wall speed) is stretched by I_base / I, or
+                // the slow points would all end at the limit, not at rest.
+                if knob == Knob::WallSpeed && v < base_value {
+                    if let Some(t) = lookup(&table, "stop.max_time_s").and_then(|t| t.as_float()) {
+                        sets.push(format!("stop.max_time_s={}", fmt(t * base_value / v)));
+                    }
+                }
                 let name = format!("{}_{}", knob.name(), fmt(v));
                 names.push(name.clone());
                 points.push(Point { name, sets });
@@ -225,6 +234,24 @@ mod tests {
     use super::*;
 
     const SPH: &str = "[scene]\nmethod = \"sph\"\n[geometry]\naspect_ratio = 0.55\nr_i_m = 0.0498\n[wall]\nmidi_number = 1e-2\n[numerics]\ndx_m = 0.004\n";
+
+    #[test]
+    fn slower_walls_stretch_the_scenes_time_limit_by_the_speed_ratio() {
+        let text = format!("{SPH}[stop]\nmax_time_s = 3.0\n");
+        let plan = Plan::new(
+            &text,
+            Path::new("s.toml"),
+            &[(Knob::WallSpeed, vec![5e-3, 2e-2])],
+        )
+        .unwrap();
+        let sets = |name: &str| plan.points.iter().find(|p| p.name == name).unwrap().sets.clone();
+        // I = 5e-3 is half the base 1e-2: twice the time; a faster wall keeps the limit.
+        assert_eq!(
+            sets("wall_speed_5e-3"),
+            vec!["wall.midi_number=5e-3".to_string(), "stop.max_time_s=6e0".to_string()]
+        );
+        assert_eq!(sets("wall_speed_2e-2"), vec!["wall.midi_number=2e-2".to_string()]);
+    }
 
     #[test]
     fn default_plan_sweeps_every_knob_around_the_scene() {

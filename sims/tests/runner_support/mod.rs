@@ -6,6 +6,7 @@
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use talus_sims::observables::synthetic::cone_lattice;
 use talus_sims::scene::{
     CostEstimate, FieldError, GeometrySpec, OutputSpec, SceneHeader, SceneSpec, StopSpec, WallSpec,
 };
@@ -165,30 +166,12 @@ impl SceneSpec for ToyScene {
     }
 }
 
-/// Cell centres of the cubic lattice under min(h_i, (r_i − r) tan α) (cells whose top fits).
+/// Cell centres of the cubic lattice under min(h_i, (r_i − r) tan α) (cells whose top fits):
+/// the same generator the observables' tests use.
 pub fn lattice(s: &ToyScene) -> Vec<[f64; 3]> {
-    let dx = s.material.spacing_m;
     let (r_i, h_i) = (s.geometry.r_i_m, s.geometry.h_i_m());
     let t = s.material.repose_deg.to_radians().tan();
-    let n = (r_i / dx).ceil() as i64;
-    let nz = (h_i / dx + 1e-9).floor() as i64;
-    let mut out = Vec::new();
-    for k in 0..nz {
-        for j in -n..n {
-            for i in -n..n {
-                let p = [
-                    (i as f64 + 0.5) * dx,
-                    (j as f64 + 0.5) * dx,
-                    (k as f64 + 0.5) * dx,
-                ];
-                let r = p[0].hypot(p[1]);
-                if p[2] + 0.5 * dx <= h_i.min((r_i - r) * t) + 1e-12 {
-                    out.push(p);
-                }
-            }
-        }
-    }
-    out
+    cone_lattice(s.material.spacing_m, h_i, t, r_i * t, 0.0, 0).position
 }
 
 pub struct ToySim {
