@@ -27,6 +27,13 @@ fn preset(name: &str) -> DemScene {
 /// the steep shoulder; the thin tail is below 1.5 d. With a straightedge at h_i instead, the
 /// same preset gave α_r = 23.8° (3 bins) but h_f/r_i = 0.493: at r_i/d = 9.5 the fit is at
 /// grain-scale noise (the paper has r_i/d = 17.75).
+/// Finer grains (2026-12-14, `talus run scenes/quick-dem-a0.55.toml --set
+/// material.diameter_m=0.4e-3` with all six stiffnesses scaled by (0.4/0.32)², 5,243 grains,
+/// 397,860 steps): h_f/r_i = 0.546, (r_f − r_i)/r_i = 0.578, α_r = 33.3° over 8 bins. The
+/// flank is concave: a shoulder at ~45° below the flat top (the scarp of the active wedge)
+/// and a lower flank at 25.5° (bins under 0.6 h_f), the paper's 24.5° ± 1°. α_r falls with
+/// d (39.7° → 33.3° for d = 0.6 → 0.4 mm) because the shoulder's width is a few grains; the
+/// paper's d = 0.32 mm run (paper-dem-a0.55, ~6.6e10 particle-steps) is the real check.
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {

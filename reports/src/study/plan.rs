@@ -244,13 +244,26 @@ mod tests {
             &[(Knob::WallSpeed, vec![5e-3, 2e-2])],
         )
         .unwrap();
-        let sets = |name: &str| plan.points.iter().find(|p| p.name == name).unwrap().sets.clone();
+        let sets = |name: &str| {
+            plan.points
+                .iter()
+                .find(|p| p.name == name)
+                .unwrap()
+                .sets
+                .clone()
+        };
         // I = 5e-3 is half the base 1e-2: twice the time; a faster wall keeps the limit.
         assert_eq!(
             sets("wall_speed_5e-3"),
-            vec!["wall.midi_number=5e-3".to_string(), "stop.max_time_s=6e0".to_string()]
+            vec![
+                "wall.midi_number=5e-3".to_string(),
+                "stop.max_time_s=6e0".to_string()
+            ]
         );
-        assert_eq!(sets("wall_speed_2e-2"), vec!["wall.midi_number=2e-2".to_string()]);
+        assert_eq!(
+            sets("wall_speed_2e-2"),
+            vec!["wall.midi_number=2e-2".to_string()]
+        );
     }
 
     #[test]

@@ -113,11 +113,7 @@ impl Checkpoint for SphSimulation {
         }
         check_positions("SPH positions", &self.p.x)?;
         check_positions("SPH neighbour-list positions", &self.x_at_build)?;
-        // As `rebuild` builds them (keep the two in step: the resume tests fail otherwise).
-        self.grid.rebuild(&self.x_at_build);
-        self.nl
-            .build(&self.grid, &self.x_at_build, self.cutoff, true);
-        self.half.rebuild(&self.nl, self.p.len());
+        self.build_lists();
         self.evaluate_rates();
         Ok(())
     }

@@ -64,6 +64,10 @@ pub struct Params {
     pub gravity: f64,
     /// Whether the ghost floor at z = 0 is present.
     pub floor: bool,
+    /// 2 δ h c₀ of the density diffusion ([`diffusion_flux`]); used only when that effect is on.
+    pub dd: f64,
+    /// η² = 0.01 h², the regularisation of ψ_ij.
+    pub dd_eta2: f64,
 }
 
 /// What one particle has summed so far.
@@ -157,11 +161,23 @@ impl HalfPairs {
     }
 }
 
+/// Density diffusion (δ-SPH, Molteni & Colagrossi 2009, Eq. 10; DualSPHysics's "DDT"
+/// type 1): dρ_i/dt += δ h c₀ Σ_j ψ_ij · ∇_i W_ij V_j with ψ_ij = 2 (ρ_j − ρ_i) x_ji /
+/// (|x_ji|² + η²), η² = 0.01 h². With ∇_i W_ij = (W'/r) x_ij this is
+/// 2 δ h c₀ (ρ_j − ρ_i) (−W'/r) r² / (r² + η²) V_j: the flux per unit V_j returned here
+/// (`p.dd` = 2 δ h c₀, 0 when off). Symmetric in i and j up to the sign of ρ_j − ρ_i, so
+/// Σ_i V_i dρ_i/dt gains nothing: it only smooths the density noise that continuity
+/// accumulates (the soil's stress comes from the constitutive law, not from ρ).
+#[inline(always)]
+fn diffusion_flux(p: &Params, rho_diff: f64, grad_over_r: f64, r2: f64) -> f64 {
+    p.dd * rho_diff * (-grad_over_r) * r2 / (r2 + p.dd_eta2)
+}
+
 /// The soil pair (i, j): i's share into `acc`, j's share returned. Same terms as [`pair`],
 /// each computed once.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_sym<const AV: bool, const AS: bool>(
+fn pair_sym<const AV: bool, const AS: bool, const DD: bool>(
     acc: &mut Acc,
     p: &Params,
     (xi, vi, rho_i, sig_i_over, m_i, vol_i): (&[f64; 3], &[f64; 3], f64, &Sym, f64, f64),
@@ -181,6 +197,13 @@ fn pair_sym<const AV: bool, const AS: bool>(
     let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
     let vg = vij[0] * g[0] + vij[1] * g[1] + vij[2] * g[2];
     acc.drho += m_j * vg;
+    // Density diffusion, j's share: the same flux with the sign reversed and i's volume.
+    let mut drho_j = m_i * vg;
+    if DD {
+        let flux = diffusion_flux(p, rho_j - rho_i, gw, r2);
+        acc.drho += flux * vol_j;
+        drho_j -= flux * vol_i;
+    }
     for (row, va) in acc.grad_v.iter_mut().zip(vij) {
         for (l, gb) in row.iter_mut().zip(g) {
             *l -= vol_j * va * gb;
@@ -215,7 +238,7 @@ fn pair_sym<const AV: bool, const AS: bool>(
         *a += m_j * t;
     }
     Slot {
-        drho: m_i * vg,
+        drho: drho_j,
         a: [vol_i * vij[0], vol_i * vij[1], vol_i * vij[2]],
         g,
         acc: [-m_i * tg[0], -m_i * tg[1], -m_i * tg[2]],
@@ -226,7 +249,7 @@ fn pair_sym<const AV: bool, const AS: bool>(
 /// Accumulate the pair (i, image j) into `acc`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair<const AV: bool, const AS: bool, const SOIL_I: bool>(
+fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     acc: &mut Acc,
     p: &Params,
     xi: &[f64; 3],
@@ -256,6 +279,9 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool>(
             None => vij,
         };
         acc.drho += j.mass * (vr[0] * g[0] + vr[1] * g[1] + vr[2] * g[2]);
+        if DD {
+            acc.drho += diffusion_flux(p, j.rho - rho_i, gw, r2) * (j.mass / j.rho);
+        }
     }
     // ∂v^α/∂x^β = Σ (m_j/ρ_j)(v_j − v_i)^α ∂_β W_ij.
     let vol = j.mass / j.rho;
@@ -304,9 +330,24 @@ pub fn compute(
     fx: Effects,
     out: &mut [Rate],
 ) {
+    if fx.diffusion {
+        compute_with::<true>(f, nl, hp, p, fx, out)
+    } else {
+        compute_with::<false>(f, nl, hp, p, fx, out)
+    }
+}
+
+fn compute_with<const DD: bool>(
+    f: &Fields<'_>,
+    nl: &NeighbourList,
+    hp: &mut HalfPairs,
+    p: &Params,
+    fx: Effects,
+    out: &mut [Rate],
+) {
     macro_rules! go {
         ($av:literal, $as_:literal, $pl:literal, $ja:literal) => {
-            sweep::<$av, $as_, $pl, $ja>(f, nl, hp, p, out)
+            sweep::<$av, $as_, $pl, $ja, DD>(f, nl, hp, p, out)
         };
     }
     match (fx.viscosity, fx.stress, fx.plasticity, fx.jaumann) {
@@ -336,6 +377,8 @@ pub struct Effects {
     pub stress: bool,
     pub plasticity: bool,
     pub jaumann: bool,
+    /// δ-SPH density diffusion ([`diffusion_flux`]).
+    pub diffusion: bool,
 }
 
 /// Rows per task below which pass 1 runs sequentially.
@@ -347,7 +390,7 @@ const ROWS_PER_TASK: usize = 64;
 /// (ascending i) + the floor's ghosts, then the constitutive rate. Every sum runs in a fixed
 /// order, so the result does not depend on the thread count. Wall particles keep their
 /// density and stress (see `SphSimulation`): no rates.
-fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
+fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const DD: bool>(
     f: &Fields<'_>,
     nl: &NeighbourList,
     hp: &mut HalfPairs,
@@ -358,7 +401,7 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
     let off = nl.offsets();
     let base = off[0] as usize;
     let HalfPairs { slots, rows, .. } = hp;
-    rows_pass::<AV, AS>(
+    rows_pass::<AV, AS, DD>(
         f,
         nl,
         p,
@@ -370,7 +413,7 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
     let hp = &*hp;
     out.par_iter_mut().enumerate().for_each(|(j, o)| {
         *o = if j < ns {
-            gather::<AV, AS, PL, JA>(f, nl, hp, p, j)
+            gather::<AV, AS, PL, JA, DD>(f, nl, hp, p, j)
         } else {
             Rate::default()
         };
@@ -379,7 +422,7 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
 
 /// Pass 1 over soil rows `range` (split in halves with `rayon::join`, so each task owns its
 /// rows' slots: no allocation, no shared writes).
-fn rows_pass<const AV: bool, const AS: bool>(
+fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
     f: &Fields<'_>,
     nl: &NeighbourList,
     p: &Params,
@@ -395,8 +438,8 @@ fn rows_pass<const AV: bool, const AS: bool>(
         let (ra, rb) = rows.split_at_mut(mid - range.start);
         let (sa, sb) = slots.split_at_mut(split);
         rayon::join(
-            || rows_pass::<AV, AS>(f, nl, p, range.start..mid, ra, sa, base),
-            || rows_pass::<AV, AS>(f, nl, p, mid..range.end, rb, sb, off[mid] as usize),
+            || rows_pass::<AV, AS, DD>(f, nl, p, range.start..mid, ra, sa, base),
+            || rows_pass::<AV, AS, DD>(f, nl, p, mid..range.end, rb, sb, off[mid] as usize),
         );
         return;
     }
@@ -429,7 +472,7 @@ fn rows_pass<const AV: bool, const AS: bool>(
                     wall: true,
                     v_rho: None,
                 };
-                pair::<AV, AS, true>(
+                pair::<AV, AS, true, DD>(
                     &mut acc,
                     p,
                     xi,
@@ -443,7 +486,7 @@ fn rows_pass<const AV: bool, const AS: bool>(
             } else {
                 let rho_j = f.rho[j];
                 let m_j = f.mass[j];
-                *slot = pair_sym::<AV, AS>(
+                *slot = pair_sym::<AV, AS, DD>(
                     &mut acc,
                     p,
                     (xi, vi, rho_i, &sig_over_i, m_i, vol_i),
@@ -485,7 +528,7 @@ fn tensile_stress<'a, const AS: bool>(f: &Fields<'a>, k: usize) -> Option<&'a Sy
 
 /// Pass 2 for soil particle j.
 #[inline(always)]
-fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
+fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const DD: bool>(
     f: &Fields<'_>,
     nl: &NeighbourList,
     hp: &HalfPairs,
@@ -534,7 +577,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
                 wall: false,
                 v_rho: Some([vn[0], vn[1], -vn[2]]),
             };
-            pair::<AV, AS, true>(acc, p, xj, vj, rho_j, &sig_over, r_pair.map(|r| r.0), image);
+            pair::<AV, AS, true, DD>(acc, p, xj, vj, rho_j, &sig_over, r_pair.map(|r| r.0), image);
         };
         for &(_, i) in hp.incoming_of(j) {
             ghost(&mut acc, i as usize);
@@ -554,7 +597,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool>(
                 wall: false,
                 v_rho: Some([vj[0], vj[1], -vj[2]]),
             };
-            pair::<AV, AS, true>(&mut acc, p, xj, vj, rho_j, &sig_over, r_self, image);
+            pair::<AV, AS, true, DD>(&mut acc, p, xj, vj, rho_j, &sig_over, r_self, image);
         }
     }
     finish::<PL, JA>(&acc, &f.sigma[j], p)
@@ -647,7 +690,7 @@ mod tests {
                         wall,
                         v_rho: None,
                     };
-                    pair::<true, true, true>(
+                    pair::<true, true, true, true>(
                         &mut acc,
                         p,
                         xi,
@@ -669,7 +712,7 @@ mod tests {
                             wall: false,
                             v_rho: Some([vj[0], vj[1], -vj[2]]),
                         };
-                        pair::<true, true, true>(
+                        pair::<true, true, true, true>(
                             &mut acc,
                             p,
                             xi,
@@ -691,7 +734,7 @@ mod tests {
                     wall: false,
                     v_rho: Some([vi[0], vi[1], -vi[2]]),
                 };
-                pair::<true, true, true>(&mut acc, p, xi, vi, rho_i, &sig_over, r_i, own);
+                pair::<true, true, true, true>(&mut acc, p, xi, vi, rho_i, &sig_over, r_i, own);
                 finish::<true, true>(&acc, &f.sigma[i], p)
             })
             .collect()
@@ -764,6 +807,8 @@ mod tests {
             as_n: 2.55,
             gravity: 9.81,
             floor: true,
+            dd: 2.0 * 0.1 * h * 10.0,
+            dd_eta2: 0.01 * h * h,
         };
         let f = Fields {
             x: &x,
@@ -787,6 +832,7 @@ mod tests {
             stress: true,
             plasticity: true,
             jaumann: true,
+            diffusion: true,
         };
         let mut out = vec![Rate::default(); x.len()];
         compute(&f, &nl, &mut hp, &p, fx, &mut out);
@@ -823,5 +869,148 @@ mod tests {
             assert_eq!(a.touches_wall, b.touches_wall, "touches_wall {i}");
         }
         assert!(out.iter().any(|r| r.touches_wall) && s_acc > 0.0);
+    }
+
+    /// dρ/dt of soil at rest (v = 0, σ = 0, so continuity adds nothing) on the lattice `x`
+    /// with densities `rho` and volumes dx³, floor off: the density diffusion alone.
+    fn diffusion_only(x: &[[f64; 3]], rho: &[f64], dx: f64, on: bool) -> (Vec<f64>, f64) {
+        let h = 1.2 * dx;
+        let n = x.len();
+        let mass: Vec<f64> = rho.iter().map(|r| r * dx.powi(3)).collect();
+        let (v, sigma) = (vec![[0.0; 3]; n], vec![ZERO; n]);
+        let kernel = CubicSpline::new(h);
+        let (delta, c0) = (0.1, 10.0);
+        let p = Params {
+            kernel,
+            av: ArtificialViscosity {
+                alpha: 0.5,
+                beta: 0.0,
+                c: c0,
+                h,
+            },
+            dp: DruckerPrager::from_material(&MaterialSpec::default()),
+            inv_w_dx: 1.0 / kernel.w(dx),
+            as_n: 2.55,
+            gravity: 0.0,
+            floor: false,
+            dd: 2.0 * delta * h * c0,
+            dd_eta2: 0.01 * h * h,
+        };
+        let f = Fields {
+            x,
+            v: &v,
+            rho,
+            sigma: &sigma,
+            mass: &mass,
+            r_as: None,
+            tensile: None,
+            n_soil: n,
+        };
+        let cutoff = 2.0 * h + 0.2 * dx;
+        let mut grid = CellGrid::new(cutoff);
+        grid.rebuild(x);
+        let mut nl = NeighbourList::new();
+        nl.build(&grid, x, cutoff, true);
+        let mut hp = HalfPairs::default();
+        hp.rebuild(&nl, n);
+        let fx = Effects {
+            viscosity: true,
+            stress: false,
+            plasticity: true,
+            jaumann: true,
+            diffusion: on,
+        };
+        let mut out = vec![Rate::default(); n];
+        compute(&f, &nl, &mut hp, &p, fx, &mut out);
+        (out.iter().map(|r| r.drho).collect(), delta * h * c0)
+    }
+
+    fn cube(m: usize, dx: f64) -> Vec<[f64; 3]> {
+        let mut x = Vec::new();
+        for k in 0..m {
+            for j in 0..m {
+                for i in 0..m {
+                    x.push([i as f64 * dx, j as f64 * dx, k as f64 * dx]);
+                }
+            }
+        }
+        x
+    }
+
+    /// Brookshaw's operator in the δ term tends to δ h c₀ ∇²ρ: zero for a uniform or linear
+    /// density (exactly, by symmetry of the lattice), 6 c δ h c₀ for ρ = ρ₀ + c |x − x₀|²
+    /// (∇² = 6c) at particles a full support away from the block's faces.
+    #[test]
+    fn density_diffusion_is_delta_h_c0_times_the_laplacian() {
+        let (m, dx) = (12, 0.01);
+        let x = cube(m, dx);
+        let centre = 0.5 * (m - 1) as f64 * dx;
+        let interior = |p: &[f64; 3]| p.iter().all(|&c| (c - centre).abs() < 2.6 * dx);
+        let uniform = vec![1540.0; x.len()];
+        let (d, _) = diffusion_only(&x, &uniform, dx, true);
+        assert!(
+            d.iter().all(|&v| v == 0.0),
+            "uniform density must not diffuse"
+        );
+        let linear: Vec<f64> = x
+            .iter()
+            .map(|p| 1540.0 + 300.0 * p[0] - 200.0 * p[2])
+            .collect();
+        let (d, _) = diffusion_only(&x, &linear, dx, true);
+        for (p, v) in x.iter().zip(&d).filter(|(p, _)| interior(p)) {
+            assert!(v.abs() < 1e-9, "linear density at {p:?}: {v}");
+        }
+        let c = 2.0e4; // kg/m^5: +5 % of ρ₀ at the block's corners
+        let quad: Vec<f64> = x
+            .iter()
+            .map(|p| 1540.0 + c * p.iter().map(|&q| (q - centre).powi(2)).sum::<f64>())
+            .collect();
+        let (d, dhc) = diffusion_only(&x, &quad, dx, true);
+        let want = dhc * 6.0 * c;
+        let mut seen = 0;
+        for (p, v) in x.iter().zip(&d).filter(|(p, _)| interior(p)) {
+            assert!((v - want).abs() < 0.05 * want, "at {p:?}: {v} vs {want}");
+            seen += 1;
+        }
+        assert!(seen >= 64, "{seen} interior particles");
+    }
+
+    /// The term moves density between neighbours and never creates any: Σ V_i dρ_i/dt = 0
+    /// for an arbitrary (jittered, random) state; a denser particle loses, its neighbours
+    /// gain; and with the effect off nothing changes.
+    #[test]
+    fn density_diffusion_conserves_sum_of_volume_times_density_rate() {
+        let dx = 0.01;
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut u = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let x: Vec<[f64; 3]> = cube(8, dx)
+            .iter()
+            .map(|p| std::array::from_fn(|k| p[k] + 0.3 * dx * u()))
+            .collect();
+        let mut rho: Vec<f64> = x.iter().map(|_| 1540.0 * (1.0 + 0.2 * u())).collect();
+        let (d, _) = diffusion_only(&x, &rho, dx, true);
+        let (vd, vd_abs) = d.iter().fold((0.0, 0.0), |(a, b), v| {
+            (a + v * dx.powi(3), b + (v * dx.powi(3)).abs())
+        });
+        assert!(
+            vd_abs > 0.0 && vd.abs() <= 1e-12 * vd_abs,
+            "{vd} vs {vd_abs}"
+        );
+        let (off, _) = diffusion_only(&x, &rho, dx, false);
+        assert!(off.iter().all(|&v| v == 0.0));
+        // A bump in the middle of a uniform block.
+        rho.iter_mut().for_each(|r| *r = 1540.0);
+        let mid = 4 * 64 + 4 * 8 + 4;
+        rho[mid] = 1700.0;
+        let (d, _) = diffusion_only(&x, &rho, dx, true);
+        assert!(d[mid] < 0.0);
+        for nb in [mid - 1, mid + 1, mid - 8, mid + 8, mid - 64, mid + 64] {
+            assert!(d[nb] > 0.0, "neighbour {nb}: {}", d[nb]);
+        }
     }
 }

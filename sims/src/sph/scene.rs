@@ -99,6 +99,11 @@ pub struct EffectsSpec {
     /// Energy bookkeeping. The runner always needs the soil's kinetic and potential energy
     /// for the §3.1 stop rule, so this flag only records that the scene asked for it.
     pub energy: bool,
+    /// δ-SPH density diffusion (Molteni & Colagrossi 2009; DualSPHysics's default) with
+    /// coefficient `numerics.density_diffusion_delta`. Off by default, as in the paper (plain
+    /// Eq. 3): continuity alone lets the density drift far beyond the elastic strain
+    /// (measured: ±20 % at t_n = 0.6 in paper-sph-a0.55, where K = 5 MPa allows 0.01 %).
+    pub density_diffusion: bool,
 }
 
 impl Default for EffectsSpec {
@@ -111,6 +116,7 @@ impl Default for EffectsSpec {
             plastic_strain: true,
             layer_tags: true,
             energy: true,
+            density_diffusion: false,
         }
     }
 }
@@ -145,6 +151,9 @@ pub struct NumericsSpec {
     pub viscosity_alpha: f64,
     /// Monaghan artificial viscosity β_Π ≥ 0 (brief §A4: 0).
     pub viscosity_beta: f64,
+    /// δ of the density diffusion, in (0, 1] (DualSPHysics's recommended 0.1); used when
+    /// `effects.density_diffusion` is on.
+    pub density_diffusion_delta: f64,
     /// Artificial stress ε ≥ 0 (brief §A7: 0.5).
     pub artificial_stress_eps: f64,
     /// Artificial stress exponent n > 0 (brief §A7: 2.55 = W(0)/W(Δx) at h = 1.2 Δx).
@@ -173,6 +182,7 @@ impl Default for NumericsSpec {
             time_step_factor: 1.0,
             viscosity_alpha: 0.5,
             viscosity_beta: 0.0,
+            density_diffusion_delta: 0.1,
             artificial_stress_eps: 0.5,
             artificial_stress_n: 2.55,
             initial_stress: InitialStress::Geostatic,
@@ -425,6 +435,13 @@ impl SceneSpec for SphScene {
             "numerics.viscosity_beta",
             vb,
             "beta >= 0",
+        )?;
+        let dd = n.density_diffusion_delta;
+        check(
+            dd > 0.0 && dd <= 1.0,
+            "numerics.density_diffusion_delta",
+            dd,
+            "a number in (0, 1] (DualSPHysics: 0.1)",
         )?;
         let eps = n.artificial_stress_eps;
         check(

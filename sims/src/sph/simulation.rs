@@ -200,6 +200,8 @@ impl SphSimulation {
             as_n: n.artificial_stress_n,
             gravity: GRAVITY,
             floor: true,
+            dd: 2.0 * n.density_diffusion_delta * h * sound_speed,
+            dd_eta2: 0.01 * h * h,
         };
         let mut sim = Self {
             n_soil,
@@ -213,6 +215,7 @@ impl SphSimulation {
                 stress: fx.artificial_stress,
                 plasticity: fx.plasticity,
                 jaumann: fx.jaumann,
+                diffusion: fx.density_diffusion,
             },
             as_eps: n.artificial_stress_eps,
             courant: n.courant,
@@ -563,11 +566,18 @@ impl SphSimulation {
                 );
             }
         }
-        self.grid.rebuild(&self.p.x);
-        self.nl.build(&self.grid, &self.p.x, self.cutoff, true);
-        self.half.rebuild(&self.nl, self.p.len());
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&self.p.x);
+        self.build_lists();
+    }
+
+    /// Cell grid, neighbour list and half-pair list from `x_at_build` (the positions of the
+    /// last rebuild; a resumed checkpoint restores them, so its lists are the same).
+    pub(super) fn build_lists(&mut self) {
+        self.grid.rebuild(&self.x_at_build);
+        self.nl
+            .build(&self.grid, &self.x_at_build, self.cutoff, true);
+        self.half.rebuild(&self.nl, self.p.len());
     }
 
     /// Soil particle count.
