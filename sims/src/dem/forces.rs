@@ -1,24 +1,35 @@
 //! Contact forces: one parallel pass over the pair list (each pair's force written to its
 //! own slot, its tangential spring updated in place), then one parallel gather per grain
-//! (its pair slots in a fixed order, plus floor, cylinder and gravity). No float reduction
-//! depends on scheduling, so results are bitwise identical for any thread count.
+//! (its pair slots in a fixed order, plus floor, cylinder and gravity), which also applies
+//! the closing half kick of the step. No float reduction depends on scheduling, so results
+//! are bitwise identical for any thread count.
 //!
-//! `ROT` (some contact can exert a torque) and `HIST` (tangential springs on) are chosen
-//! once per step, so an effect that is off costs no branch in the loops.
+//! Const generics choose, once per step, what the loops do: `ROT` (some contact can exert
+//! a torque), `HIST` (tangential springs on), `TANG` / `ROLL` (the grain law has springs /
+//! a rolling torque), `ETA` (one dashpot coefficient for every pair), `KICK` (the gather
+//! also integrates); an effect that is off costs no branch and no memory in the loops.
 
-use super::contact::{tangential_torque, ContactForce, ContactKinematics, ContactLaw};
+use super::contact::pair_law::PairLaw;
+use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
 use super::grains::Grains;
 use super::pairs::PairList;
 use super::vec3::{add, cross, dot, scale, sub, V3};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
+use rayon::iter::Either;
 use rayon::prelude::*;
 
-/// Per-pair result: force on i and torques on i and j.
+/// Pairs per parallel work item of the pair pass.
+const PAIR_CHUNK: usize = 2048;
+/// Grains per parallel work item of the per-grain passes.
+pub const GRAIN_CHUNK: usize = 512;
+
+/// Per-pair result: the force on i and n × F_t, from which the gather forms the torques
+/// R_i (n × F_t) on i and R_j (n × F_t) on j (the same product, so the same bits, as
+/// [`tangential_torque`]). Zero for pairs not in contact.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PairOut {
     pub force: V3,
-    pub torque_i: V3,
-    pub torque_j: V3,
+    pub n_cross_ft: V3,
 }
 
 /// The three contact kinds' laws and the wall state for one force evaluation.
@@ -38,95 +49,167 @@ pub struct WallStats {
     pub escapes: u64,
 }
 
-/// Grain–grain pass.
-pub fn pair_pass<const ROT: bool, const HIST: bool>(
+impl WallStats {
+    /// Integer sums: the same for any split of the grains.
+    fn merge(self, o: Self) -> Self {
+        Self {
+            cylinder_contacts: self.cylinder_contacts + o.cylinder_contacts,
+            escapes: self.escapes + o.escapes,
+        }
+    }
+}
+
+/// `v` in chunks of `ch`, or `n_chunks` empty slices when the column is absent (its effect
+/// is off), so that optional columns zip with the others without allocating.
+pub fn chunks_or_empty<T: Send>(
+    v: &mut [T],
+    ch: usize,
+    n_chunks: usize,
+) -> impl IndexedParallelIterator<Item = &mut [T]> {
+    if v.is_empty() {
+        Either::Right((0..n_chunks).into_par_iter().map(|_| <&mut [T]>::default()))
+    } else {
+        debug_assert_eq!(v.len().div_ceil(ch), n_chunks);
+        Either::Left(v.par_chunks_mut(ch))
+    }
+}
+
+/// Read-only counterpart of [`chunks_or_empty`].
+pub fn ref_chunks_or_empty<T: Sync>(
+    v: &[T],
+    ch: usize,
+    n_chunks: usize,
+) -> impl IndexedParallelIterator<Item = &[T]> {
+    if v.is_empty() {
+        Either::Right((0..n_chunks).into_par_iter().map(|_| <&[T]>::default()))
+    } else {
+        debug_assert_eq!(v.len().div_ceil(ch), n_chunks);
+        Either::Left(v.par_chunks(ch))
+    }
+}
+
+/// Grain–grain pass: `out[k]` (and `rolling[k]`, the rolling torque on i, when `ROLL`) for
+/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`).
+pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
     g: &Grains,
     pairs: &mut PairList,
     out: &mut Vec<PairOut>,
-    law: &ContactLaw,
+    rolling: &mut Vec<V3>,
+    law: &PairLaw,
     dt: f64,
 ) {
-    out.resize(pairs.len(), PairOut::default());
-    let (pi, pj) = (&pairs.pair_i, &pairs.pair_j);
-    let kernel = |k: usize, o: &mut PairOut, h: &mut V3| {
-        let (i, j) = (pi[k] as usize, pj[k] as usize);
-        let d = sub(g.pos[j], g.pos[i]);
+    let np = pairs.len();
+    out.resize(np, PairOut::default());
+    rolling.resize(if ROLL { np } else { 0 }, [0.0; 3]);
+    // The pair list's indices are all < its grain count (built so); with this check every
+    // unchecked column read below is in bounds.
+    assert_eq!(
+        pairs.grains(),
+        g.len(),
+        "pair list built for another grain set"
+    );
+    if TANG {
+        assert_eq!(pairs.history.len(), np, "tangential springs missing");
+    }
+    let n_chunks = np.div_ceil(PAIR_CHUNK);
+    let eta_const = law.eta.unwrap_or((0.0, 0.0));
+    let (pos, vel, radius) = (&g.pos[..], &g.vel[..], &g.radius[..]);
+    let (omega, inv_mass, inv_i) = (&g.omega[..], &g.inv_mass[..], &g.inv_inertia[..]);
+    let (pi, pj, hist) = pairs.columns_mut();
+    let kernel = |i: usize, j: usize, o: &mut PairOut, h: &mut V3, rt: &mut V3| {
+        // SAFETY: i, j < g.len() (the PairList invariant checked above); the rotation
+        // columns have the grains' length whenever ROT (and ROLL implies ROT).
+        let at = |c: &[V3], k: usize| unsafe { *c.get_unchecked(k) };
+        let at1 = |c: &[f64], k: usize| unsafe { *c.get_unchecked(k) };
+        let d = sub(at(pos, j), at(pos, i));
         let dist2 = dot(d, d);
-        let (ri, rj) = (g.radius[i], g.radius[j]);
+        let (ri, rj) = (at1(radius, i), at1(radius, j));
         let rs = ri + rj;
         if dist2 >= rs * rs {
             *o = PairOut::default();
-            *h = [0.0; 3]; // the contact opened: its history is dropped
+            if TANG {
+                *h = [0.0; 3]; // the contact opened: its history is dropped
+            }
+            if ROLL {
+                *rt = [0.0; 3];
+            }
             return;
         }
         let dist = dist2.sqrt();
         let n = scale(d, 1.0 / dist);
-        let mut v_rel = sub(g.vel[i], g.vel[j]);
+        let mut v_rel = sub(at(vel, i), at(vel, j));
         let mut w_rel = [0.0; 3];
-        let mut inv_i_sum = 0.0;
         if ROT {
-            let (wi, wj) = (g.omega[i], g.omega[j]);
+            let (wi, wj) = (at(omega, i), at(omega, j));
             v_rel = add(v_rel, cross(add(scale(wi, ri), scale(wj, rj)), n));
             w_rel = sub(wi, wj);
-            inv_i_sum = g.inv_inertia[i] + g.inv_inertia[j];
         }
-        let c = ContactKinematics {
-            n,
-            overlap: rs - dist,
-            v_rel,
-            w_rel,
-            m_eff: 1.0 / (g.inv_mass[i] + g.inv_mass[j]),
-            r_eff: ri * rj / rs,
-            inv_i_sum,
+        let m_eff = || 1.0 / (at1(inv_mass, i) + at1(inv_mass, j));
+        let eta = if ETA { eta_const } else { law.eta_for(m_eff()) };
+        let (r_eff, inv_i_sum) = if ROLL {
+            (ri * rj / rs, at1(inv_i, i) + at1(inv_i, j))
+        } else {
+            (0.0, 0.0)
         };
-        let f: ContactForce = law.evaluate(&c, dt, h);
+        let f =
+            law.evaluate::<TANG, ROLL>(n, rs - dist, v_rel, eta, dt, h, w_rel, r_eff, inv_i_sum);
         o.force = f.force;
         if ROT {
-            o.torque_i = add(tangential_torque(ri, n, f.tangential), f.rolling_torque);
-            o.torque_j = sub(tangential_torque(rj, n, f.tangential), f.rolling_torque);
+            o.n_cross_ft = cross(n, f.tangential);
+        }
+        if ROLL {
+            *rt = f.rolling_torque;
         }
     };
-    if HIST {
-        out.par_iter_mut()
-            .zip(pairs.history.par_iter_mut())
-            .enumerate()
-            .for_each(|(k, (o, h))| kernel(k, o, h));
-    } else {
-        out.par_iter_mut().enumerate().for_each(|(k, o)| {
-            let mut h = [0.0; 3];
-            kernel(k, o, &mut h)
+    out.par_chunks_mut(PAIR_CHUNK)
+        .zip(pi.par_chunks(PAIR_CHUNK))
+        .zip(pj.par_chunks(PAIR_CHUNK))
+        .zip(chunks_or_empty(
+            if TANG { hist } else { &mut [] },
+            PAIR_CHUNK,
+            n_chunks,
+        ))
+        .zip(chunks_or_empty(rolling, PAIR_CHUNK, n_chunks))
+        .for_each(|((((o, pi), pj), h), rt)| {
+            // Stand-ins for the columns of effects that are off (never read).
+            let (mut h_off, mut rt_off) = ([0.0; 3], [0.0; 3]);
+            for (k, ((o, &i), &j)) in o.iter_mut().zip(pi).zip(pj).enumerate() {
+                let h = if TANG { &mut h[k] } else { &mut h_off };
+                let rt = if ROLL { &mut rt[k] } else { &mut rt_off };
+                kernel(i as usize, j as usize, o, h, rt);
+            }
         });
-    }
 }
 
-/// One wall contact of grain i: `n` from the centre towards the wall, wall velocity `v_w`.
+/// One wall contact of a grain of radius `r`, mass `m`, 1/I `inv_i`, velocity `v`, spin
+/// `w`: `n` from the centre towards the wall, wall velocity `v_w`. Returns force, torque.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn wall_contact<const ROT: bool>(
     law: &ContactLaw,
-    g: &Grains,
-    i: usize,
+    (r, m, inv_i): (f64, f64, f64),
+    v: V3,
+    w: V3,
     n: V3,
     overlap: f64,
     v_w: V3,
     dt: f64,
     h: &mut V3,
 ) -> (V3, V3) {
-    let r = g.radius[i];
-    let mut v_rel = sub(g.vel[i], v_w);
-    let mut w = [0.0; 3];
+    let mut v_rel = sub(v, v_w);
+    let mut w_rel = [0.0; 3];
     let mut inv_i_sum = 0.0;
     if ROT {
-        w = g.omega[i];
+        w_rel = w;
         v_rel = add(v_rel, cross(scale(w, r), n));
-        inv_i_sum = g.inv_inertia[i];
+        inv_i_sum = inv_i;
     }
     let c = ContactKinematics {
         n,
         overlap,
         v_rel,
-        w_rel: w,
-        m_eff: g.mass[i],
+        w_rel,
+        m_eff: m,
         r_eff: r,
         inv_i_sum,
     };
@@ -139,60 +222,118 @@ fn wall_contact<const ROT: bool>(
     (f.force, t)
 }
 
-/// Gather: total force (and torque) on every grain; returns wall statistics.
-///
-/// `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty unless
-/// `HIST`); `flags` is per-grain scratch (bit 0: touches the cylinder, bit 1: escaped).
-#[allow(clippy::too_many_arguments)]
-pub fn gather<const ROT: bool, const HIST: bool>(
+/// The closing half kick applied by the gather: v ← v + ½dt F/m, ω ← f (ω + ½dt T/I).
+#[derive(Debug, Clone, Copy)]
+pub struct Kick {
+    pub half_dt: f64,
+    /// Rotational resistance ω ← f ω (§2.2.2), `None` when off.
+    pub omega_factor: Option<f64>,
+}
+
+/// Everything the gather reads besides the grains.
+#[derive(Debug, Clone, Copy)]
+pub struct GatherInput<'a> {
+    pub pairs: &'a PairList,
+    pub out: &'a [PairOut],
+    /// Rolling torque on i per pair (empty unless the grain law rolls).
+    pub rolling: &'a [V3],
+    pub laws: &'a Laws,
+    pub wall: &'a Cylinder,
+    pub t: f64,
+    pub dt: f64,
+    pub gravity: V3,
+    pub kick: Kick,
+}
+
+/// Gather: total force (and torque) on every grain, then (`KICK`) the half kick; returns
+/// wall statistics. `wall_hist[i]` holds grain i's floor and cylinder tangential springs
+/// (empty unless `HIST`).
+pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
-    pairs: &PairList,
-    out: &[PairOut],
-    laws: &Laws,
-    wall: &Cylinder,
-    t: f64,
-    dt: f64,
-    gravity: V3,
+    inp: &GatherInput<'_>,
     wall_hist: &mut [[V3; 2]],
-    flags: &mut Vec<u8>,
 ) -> WallStats {
-    flags.resize(g.len(), 0);
-    let r_w = wall.radius_at(t);
-    let u_r = wall.radial_speed();
-    let present = wall.is_present();
-    let mut force = std::mem::take(&mut g.force);
-    let mut torque = std::mem::take(&mut g.torque);
-    let grains = &*g;
-    let body = |i: usize, fi: &mut V3, ti: &mut V3, fl: &mut u8, wh: &mut [V3; 2]| {
-        let m = grains.mass[i];
+    let n = g.len();
+    let p = inp.pairs;
+    assert_eq!(p.grains(), n, "pair list built for another grain set");
+    assert_eq!(inp.out.len(), p.len(), "pair pass not run");
+    assert!(
+        !ROLL || inp.rolling.len() == p.len(),
+        "rolling torques missing"
+    );
+    let (row_start, t_off, t_pairs) = (p.row_start(), p.t_off(), p.t_pairs());
+    let (out, roll) = (inp.out, inp.rolling);
+    let (laws, dt, gravity) = (inp.laws, inp.dt, inp.gravity);
+    let r_w = inp.wall.radius_at(inp.t);
+    let u_r = inp.wall.radial_speed();
+    let present = inp.wall.is_present();
+    let Grains {
+        pos,
+        vel,
+        force,
+        radius,
+        mass,
+        inv_mass,
+        omega,
+        torque,
+        inv_inertia,
+    } = g;
+    let (pos, radius, mass, inv_mass, inv_i) = (
+        &pos[..],
+        &radius[..],
+        &mass[..],
+        &inv_mass[..],
+        &inv_inertia[..],
+    );
+    let n_chunks = n.div_ceil(GRAIN_CHUNK);
+    // Grain i: its own columns (`v`, `w` before the kick) and its scratch; returns flags
+    // (bit 0: touches the cylinder, bit 1: escaped).
+    let body = |i: usize, fi: &mut V3, ti: &mut V3, v: &mut V3, w: &mut V3, wh: &mut [V3; 2]| {
+        let m = mass[i];
         let mut f = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
         let mut tq = [0.0; 3];
+        let r = radius[i];
         // Pairs (i, j): + force on i; pairs (j', i): − force, in ascending pair order.
-        for o in &out[pairs.row_start[i] as usize..pairs.row_start[i + 1] as usize] {
+        // SAFETY: row_start / t_off have n + 1 entries and index `out` / `t_pairs`, whose
+        // entries index `out` (the PairList invariant; `out` has the list's length).
+        let (a, b) = (row_start[i] as usize, row_start[i + 1] as usize);
+        for (k, o) in (a..b).zip(unsafe { out.get_unchecked(a..b) }) {
             f = add(f, o.force);
             if ROT {
-                tq = add(tq, o.torque_i);
+                let mut t = scale(o.n_cross_ft, r);
+                if ROLL {
+                    t = add(t, roll[k]);
+                }
+                tq = add(tq, t);
             }
         }
-        for &k in &pairs.t_pairs[pairs.t_off[i] as usize..pairs.t_off[i + 1] as usize] {
-            let o = &out[k as usize];
+        let (a, b) = (t_off[i] as usize, t_off[i + 1] as usize);
+        for &k in unsafe { t_pairs.get_unchecked(a..b) } {
+            let o = unsafe { out.get_unchecked(k as usize) };
             f = sub(f, o.force);
             if ROT {
-                tq = add(tq, o.torque_j);
+                let mut t = scale(o.n_cross_ft, r);
+                if ROLL {
+                    t = sub(t, roll[k as usize]);
+                }
+                tq = add(tq, t);
             }
         }
-        let p = grains.pos[i];
-        let r = grains.radius[i];
+        let x = pos[i];
+        let ii = if ROT { inv_i[i] } else { 0.0 };
+        let props = (r, m, ii);
+        let (vi, wi) = (*v, if ROT { *w } else { [0.0; 3] });
         let mut flag = 0u8;
         // Cheap analytic pre-checks; the gaps themselves come from parry.
-        if p[2] < r {
-            let gap = floor_gap(p);
+        if x[2] < r {
+            let gap = floor_gap(x);
             flag |= ((gap.gap < 0.0) as u8) << 1;
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
                 &laws.floor,
-                grains,
-                i,
+                props,
+                vi,
+                wi,
                 nw,
                 r - gap.gap,
                 [0.0; 3],
@@ -205,14 +346,15 @@ pub fn gather<const ROT: bool, const HIST: bool>(
             wh[0] = [0.0; 3];
         }
         let lim = r_w - r;
-        if present && (lim <= 0.0 || p[0] * p[0] + p[1] * p[1] > lim * lim) {
-            let gap = cylinder_gap(r_w, p);
+        if present && (lim <= 0.0 || x[0] * x[0] + x[1] * x[1] > lim * lim) {
+            let gap = cylinder_gap(r_w, x);
             flag |= 1 | (((gap.gap < 0.0) as u8) << 1);
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
                 &laws.cylinder,
-                grains,
-                i,
+                props,
+                vi,
+                wi,
                 nw,
                 r - gap.gap,
                 scale(nw, u_r),
@@ -225,39 +367,48 @@ pub fn gather<const ROT: bool, const HIST: bool>(
             wh[1] = [0.0; 3];
         }
         *fi = f;
-        *ti = tq;
-        *fl = flag;
+        if ROT {
+            *ti = tq;
+        }
+        if KICK {
+            let (h, im) = (inp.kick.half_dt, inv_mass[i]);
+            for (vk, fk) in v.iter_mut().zip(&f) {
+                *vk += h * fk * im;
+            }
+            if ROT {
+                for (wk, tk) in w.iter_mut().zip(&tq) {
+                    *wk += h * tk * ii;
+                }
+            }
+        }
+        flag
     };
-    match (ROT, HIST) {
-        (true, true) => force
-            .par_iter_mut()
-            .zip(torque.par_iter_mut())
-            .zip(flags.par_iter_mut())
-            .zip(wall_hist.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (((fi, ti), fl), wh))| body(i, fi, ti, fl, wh)),
-        (true, false) => force
-            .par_iter_mut()
-            .zip(torque.par_iter_mut())
-            .zip(flags.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, ((fi, ti), fl))| body(i, fi, ti, fl, &mut [[0.0; 3]; 2])),
-        (false, true) => force
-            .par_iter_mut()
-            .zip(flags.par_iter_mut())
-            .zip(wall_hist.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, ((fi, fl), wh))| body(i, fi, &mut [0.0; 3], fl, wh)),
-        (false, false) => force
-            .par_iter_mut()
-            .zip(flags.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (fi, fl))| body(i, fi, &mut [0.0; 3], fl, &mut [[0.0; 3]; 2])),
-    }
-    g.force = force;
-    g.torque = torque;
-    WallStats {
-        cylinder_contacts: flags.iter().map(|&f| (f & 1) as u64).sum(),
-        escapes: flags.iter().map(|&f| (f >> 1) as u64).sum(),
-    }
+    let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
+    force
+        .par_chunks_mut(GRAIN_CHUNK)
+        .zip(vel.par_chunks_mut(GRAIN_CHUNK))
+        .zip(chunks_or_empty(torque, GRAIN_CHUNK, n_chunks))
+        .zip(chunks_or_empty(omega, GRAIN_CHUNK, n_chunks))
+        .zip(chunks_or_empty(wall_hist, GRAIN_CHUNK, n_chunks))
+        .enumerate()
+        .map(|(c, ((((f, v), t), w), wh))| {
+            let mut s = WallStats::default();
+            // Stand-ins for the columns of effects that are off (never read).
+            let (mut t_off, mut w_off, mut wh_off) = ([0.0; 3], [0.0; 3], [[0.0; 3]; 2]);
+            for k in 0..f.len() {
+                let ti = if ROT { &mut t[k] } else { &mut t_off };
+                let wi = if ROT { &mut w[k] } else { &mut w_off };
+                let whi = if HIST { &mut wh[k] } else { &mut wh_off };
+                let fl = body(c * GRAIN_CHUNK + k, &mut f[k], ti, &mut v[k], wi, whi);
+                s.cylinder_contacts += (fl & 1) as u64;
+                s.escapes += (fl >> 1) as u64;
+            }
+            if let Some(fac) = omega_factor {
+                for wk in w.iter_mut().flatten() {
+                    *wk *= fac;
+                }
+            }
+            s
+        })
+        .reduce(WallStats::default, WallStats::merge)
 }

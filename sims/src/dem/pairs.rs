@@ -16,13 +16,16 @@ pub struct PairList {
     list: NeighbourList,
     pub cutoff: f64,
     pub skin: f64,
-    pub pair_i: Vec<u32>,
-    pub pair_j: Vec<u32>,
+    // Invariant after every `rebuild` for n grains (the force loops read unchecked on it):
+    // `pair_i`, `pair_j` < n; `row_start`, `t_off` have n + 1 entries ending at `len()`;
+    // `t_pairs` entries < `len()`. Private, so that only `rebuild` writes them.
+    pair_i: Vec<u32>,
+    pair_j: Vec<u32>,
     /// `row_start[i]..row_start[i + 1]` indexes the pairs (i, j > i).
-    pub row_start: Vec<u32>,
+    row_start: Vec<u32>,
     /// `t_off[j]..t_off[j + 1]` indexes `t_pairs`: the pairs in which grain j is the j.
-    pub t_off: Vec<u32>,
-    pub t_pairs: Vec<u32>,
+    t_off: Vec<u32>,
+    t_pairs: Vec<u32>,
     /// Tangential spring force on i per pair; empty when friction is off.
     pub history: Vec<V3>,
     old_i: Vec<u32>,
@@ -48,6 +51,41 @@ impl PairList {
 
     pub fn len(&self) -> usize {
         self.pair_i.len()
+    }
+
+    /// Grains the list was last built for (0 before the first build).
+    pub fn grains(&self) -> usize {
+        self.row_start.len().saturating_sub(1)
+    }
+
+    /// First grain of each pair (ascending).
+    pub fn pair_i(&self) -> &[u32] {
+        &self.pair_i
+    }
+
+    /// Second grain of each pair (j > i; ascending within a row).
+    pub fn pair_j(&self) -> &[u32] {
+        &self.pair_j
+    }
+
+    /// `row_start()[i]..row_start()[i + 1]`: the pairs (i, j).
+    pub fn row_start(&self) -> &[u32] {
+        &self.row_start
+    }
+
+    /// `t_off()[j]..t_off()[j + 1]` indexes [`Self::t_pairs`]: the pairs (i, j) of grain j.
+    pub fn t_off(&self) -> &[u32] {
+        &self.t_off
+    }
+
+    /// Pair indices grouped by their second grain, ascending within each group.
+    pub fn t_pairs(&self) -> &[u32] {
+        &self.t_pairs
+    }
+
+    /// The pair columns and the springs, for the pair pass (springs mutable).
+    pub fn columns_mut(&mut self) -> (&[u32], &[u32], &mut [V3]) {
+        (&self.pair_i, &self.pair_j, &mut self.history)
     }
 
     /// The positions of the last build (checkpoints rebuild the list from them).

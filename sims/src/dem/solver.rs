@@ -11,7 +11,11 @@
 //! ω ← f ω                                      (rotational resistance, if on)
 //! ```
 
-use super::forces::{gather, pair_pass, Laws, PairOut, WallStats};
+use super::contact::pair_law::PairLaw;
+use super::forces::{
+    chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, PairOut,
+    WallStats, GRAIN_CHUNK,
+};
 use super::grains::Grains;
 use super::pairs::PairList;
 use super::vec3::{dot, norm2, sub, V3};
@@ -35,7 +39,11 @@ pub struct Solver {
     pub grains: Grains,
     pub pairs: PairList,
     out: Vec<PairOut>,
+    /// Rolling torque on i per pair (empty unless the grain law rolls).
+    rolling: Vec<V3>,
     pub laws: Laws,
+    /// `laws.grain` resolved for the pair loop.
+    pair_law: PairLaw,
     pub wall: Cylinder,
     /// Gravitational acceleration [m/s²] (default (0, 0, −g); tilted for incline tests).
     pub gravity: V3,
@@ -43,7 +51,6 @@ pub struct Solver {
     pub time: f64,
     pub step: u64,
     pub(crate) wall_hist: Vec<[V3; 2]>,
-    flags: Vec<u8>,
     /// Wall statistics of the last force evaluation.
     pub stats: WallStats,
     /// Σ over steps of grains found beyond a wall.
@@ -73,6 +80,8 @@ impl Solver {
         let mut s = Self {
             pairs: PairList::new(r_max, skin, hist),
             out: Vec::new(),
+            rolling: Vec::new(),
+            pair_law: PairLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
             laws,
             wall,
             gravity,
@@ -84,7 +93,6 @@ impl Solver {
             } else {
                 Vec::new()
             },
-            flags: vec![0; n],
             stats: WallStats::default(),
             escapes_total: 0,
             omega_factor,
@@ -93,7 +101,7 @@ impl Solver {
             grains,
         };
         s.pairs.rebuild(&s.grains.pos);
-        s.compute_forces();
+        s.compute_forces::<false>();
         if energy {
             let e = s.total_energy_j();
             s.ledger = Some(EnergyLedger {
@@ -108,7 +116,7 @@ impl Solver {
     /// Replace gravity and re-evaluate the forces of the current state (restarts the ledger).
     pub fn set_gravity(&mut self, g: V3) {
         self.gravity = g;
-        self.compute_forces();
+        self.compute_forces::<false>();
         if self.ledger.is_some() {
             let e = self.total_energy_j();
             self.ledger = Some(EnergyLedger {
@@ -119,78 +127,113 @@ impl Solver {
         }
     }
 
-    fn compute_forces(&mut self) {
-        let t = self.time;
+    /// Forces and torques of the current state; with `KICK` also the closing half kick
+    /// (and ω ← f ω) of a step, in the same pass over the grains.
+    fn compute_forces<const KICK: bool>(&mut self) {
         let rot = self.grains.rotation();
-        let (g, p, o, l) = (
+        let law = self.pair_law;
+        let (tang, roll, eta) = (law.tangential, law.rolling, law.eta.is_some());
+        let (g, p, o, r, dt) = (
             &self.grains,
             &mut self.pairs,
             &mut self.out,
-            &self.laws.grain,
+            &mut self.rolling,
+            self.dt,
         );
-        match (rot, self.hist) {
-            (true, true) => pair_pass::<true, true>(g, p, o, l, self.dt),
-            (true, false) => pair_pass::<true, false>(g, p, o, l, self.dt),
-            (false, true) => pair_pass::<false, true>(g, p, o, l, self.dt),
-            (false, false) => pair_pass::<false, false>(g, p, o, l, self.dt),
+        // One monomorphised loop per combination of effects (rolling or springs imply ROT).
+        macro_rules! pass {
+            ($($rot:literal $tang:literal $roll:literal $eta:literal),*) => {
+                match (rot, tang, roll, eta) {
+                    $(($rot, $tang, $roll, $eta) => {
+                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt)
+                    })*
+                    _ => unreachable!("a torque-free grain set with a torque-giving law"),
+                }
+            };
         }
-        let args = (&self.pairs, &self.out[..], &self.laws, &self.wall);
-        let (wh, fl) = (&mut self.wall_hist[..], &mut self.flags);
-        let g = &mut self.grains;
-        let (dt, gz) = (self.dt, self.gravity);
-        self.stats = match (rot, self.hist) {
-            (true, true) => {
-                gather::<true, true>(g, args.0, args.1, args.2, args.3, t, dt, gz, wh, fl)
-            }
-            (true, false) => {
-                gather::<true, false>(g, args.0, args.1, args.2, args.3, t, dt, gz, wh, fl)
-            }
-            (false, true) => {
-                gather::<false, true>(g, args.0, args.1, args.2, args.3, t, dt, gz, wh, fl)
-            }
-            (false, false) => {
-                gather::<false, false>(g, args.0, args.1, args.2, args.3, t, dt, gz, wh, fl)
-            }
+        pass!(
+            false false false false, false false false true,
+            true false false false, true false false true,
+            true true false false, true true false true,
+            true false true false, true false true true,
+            true true true false, true true true true
+        );
+        let inp = GatherInput {
+            pairs: &self.pairs,
+            out: &self.out,
+            rolling: &self.rolling,
+            laws: &self.laws,
+            wall: &self.wall,
+            t: self.time,
+            dt: self.dt,
+            gravity: self.gravity,
+            kick: Kick {
+                half_dt: 0.5 * self.dt,
+                omega_factor: self.omega_factor,
+            },
         };
+        let (g, wh) = (&mut self.grains, &mut self.wall_hist[..]);
+        macro_rules! gather {
+            ($($rot:literal $hist:literal $roll:literal),*) => {
+                match (rot, self.hist, roll) {
+                    $(($rot, $hist, $roll) => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh),)*
+                    _ => unreachable!("rolling without rotation columns"),
+                }
+            };
+        }
+        self.stats = gather!(
+            false false false, false true false, true false false,
+            true true false, true false true, true true true
+        );
         self.escapes_total += self.stats.escapes;
     }
 
-    fn half_kick(&mut self) {
-        let h = 0.5 * self.dt;
+    /// Opening half kick and drift in one pass: v ← v + ½dt F/m, ω ← ω + ½dt T/I,
+    /// x ← x + dt v. Returns the largest squared displacement since the last pair-list
+    /// build (infinite if a position is not finite); a maximum is exact in any order.
+    fn kick_drift(&mut self) -> f64 {
+        let (h, dt) = (0.5 * self.dt, self.dt);
         let g = &mut self.grains;
-        g.vel
-            .par_iter_mut()
-            .zip(&g.force)
-            .zip(&g.inv_mass)
-            .for_each(|((v, f), im)| {
-                for (vk, fk) in v.iter_mut().zip(f) {
-                    *vk += h * fk * im;
-                }
-            });
-        if g.rotation() {
-            g.omega
-                .par_iter_mut()
-                .zip(&g.torque)
-                .zip(&g.inv_inertia)
-                .for_each(|((w, t), ii)| {
+        let x_ref = self.pairs.x_ref();
+        if x_ref.len() != g.len() {
+            return f64::INFINITY;
+        }
+        let n_chunks = g.len().div_ceil(GRAIN_CHUNK);
+        g.pos
+            .par_chunks_mut(GRAIN_CHUNK)
+            .zip(g.vel.par_chunks_mut(GRAIN_CHUNK))
+            .zip(g.force.par_chunks(GRAIN_CHUNK))
+            .zip(g.inv_mass.par_chunks(GRAIN_CHUNK))
+            .zip(x_ref.par_chunks(GRAIN_CHUNK))
+            .zip(chunks_or_empty(&mut g.omega, GRAIN_CHUNK, n_chunks))
+            .zip(ref_chunks_or_empty(&g.torque, GRAIN_CHUNK, n_chunks))
+            .zip(ref_chunks_or_empty(&g.inv_inertia, GRAIN_CHUNK, n_chunks))
+            .map(|(((((((x, v), f), im), x0), w), t), ii)| {
+                // Empty unless rotation is on.
+                for ((w, t), ii) in w.iter_mut().zip(t).zip(ii) {
                     for (wk, tk) in w.iter_mut().zip(t) {
                         *wk += h * tk * ii;
                     }
-                });
-        }
+                }
+                let mut d2_max = 0.0f64;
+                for ((((x, v), f), im), x0) in x.iter_mut().zip(v).zip(f).zip(im).zip(x0) {
+                    for ((xk, vk), fk) in x.iter_mut().zip(v.iter_mut()).zip(f) {
+                        *vk += h * fk * im;
+                        *xk += dt * *vk;
+                    }
+                    let d2 =
+                        (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                    // NaN must not hide behind max(): report it as infinite.
+                    d2_max = d2_max.max(if d2.is_nan() { f64::INFINITY } else { d2 });
+                }
+                d2_max
+            })
+            .reduce(|| 0.0, f64::max)
     }
 
-    /// One velocity-Verlet step.
+    /// One velocity-Verlet step (three passes over the grains and pairs).
     pub fn step(&mut self) -> Result<(), PhysicsError> {
-        self.half_kick();
-        let dt = self.dt;
-        let g = &mut self.grains;
-        g.pos.par_iter_mut().zip(&g.vel).for_each(|(x, v)| {
-            for (xk, vk) in x.iter_mut().zip(v) {
-                *xk += dt * vk;
-            }
-        });
-        let d2 = self.pairs.max_displacement2(&self.grains.pos);
+        let d2 = self.kick_drift();
         if !d2.is_finite() {
             return Err(self.non_finite());
         }
@@ -198,15 +241,7 @@ impl Solver {
             self.pairs.rebuild(&self.grains.pos);
         }
         self.time = (self.step + 1) as f64 * self.dt;
-        self.compute_forces();
-        self.half_kick();
-        if let Some(f) = self.omega_factor {
-            self.grains.omega.par_iter_mut().for_each(|w| {
-                for c in w.iter_mut() {
-                    *c *= f;
-                }
-            });
-        }
+        self.compute_forces::<true>();
         self.step += 1;
         if let Some(mut l) = self.ledger {
             l.total_j = self.total_energy_j();
@@ -274,7 +309,7 @@ impl Solver {
         };
         let mut e = 0.0;
         let l = &self.laws;
-        let ij = self.pairs.pair_i.iter().zip(&self.pairs.pair_j);
+        let ij = self.pairs.pair_i().iter().zip(self.pairs.pair_j());
         for (k, (&i, &j)) in ij.enumerate() {
             let (i, j) = (i as usize, j as usize);
             let d = sub(g.pos[j], g.pos[i]);
@@ -307,4 +342,14 @@ impl Solver {
             + self.potential_j()
             + self.elastic_j()
     }
+}
+
+/// The reduced mass 1 / (1/m_i + 1/m_j) shared by every pair when all grains have the same
+/// mass (bit for bit), else `None`.
+fn uniform_reduced_mass(g: &Grains) -> Option<f64> {
+    let im = *g.inv_mass.first()?;
+    g.inv_mass
+        .iter()
+        .all(|x| x.to_bits() == im.to_bits())
+        .then(|| 1.0 / (im + im))
 }

@@ -7,6 +7,7 @@
 //! `v_rel` is the velocity of i's contact point relative to j's. Forces are those on i.
 
 pub mod linear;
+pub mod pair_law;
 
 use super::vec3::{add, cross, dot, norm2, scale, sub, V3};
 
