@@ -12,6 +12,7 @@
 use super::contact::pair_law::PairLaw;
 use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
 use super::grains::Grains;
+use super::pair_batch::{pair_chunk, Columns, Isa};
 use super::pairs::PairList;
 use super::vec3::{add, cross, dot, scale, sub, V3};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
@@ -116,6 +117,26 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     let (pos, vel, radius) = (&g.pos[..], &g.vel[..], &g.radius[..]);
     let (omega, inv_mass, inv_i) = (&g.omega[..], &g.inv_mass[..], &g.inv_inertia[..]);
     let (pi, pj, hist) = pairs.columns_mut();
+    if ROT && TANG && !ROLL && ETA {
+        // The paper's law: the vectorised batches (the same bits as the kernel below).
+        let isa = Isa::detect();
+        let cols = Columns {
+            pos,
+            vel,
+            omega,
+            radius,
+        };
+        out.par_chunks_mut(PAIR_CHUNK)
+            .zip(pi.par_chunks(PAIR_CHUNK))
+            .zip(pj.par_chunks(PAIR_CHUNK))
+            .zip(hist.par_chunks_mut(PAIR_CHUNK))
+            .for_each(|(((o, pi), pj), h)| {
+                // SAFETY: the pair indices are < g.len() (checked above), the length of
+                // every column (ROT: the rotation columns exist).
+                unsafe { pair_chunk(isa, law, eta_const, cols, pi, pj, o, h) }
+            });
+        return;
+    }
     let kernel = |i: usize, j: usize, o: &mut PairOut, h: &mut V3, rt: &mut V3| {
         // SAFETY: i, j < g.len() (the PairList invariant checked above); the rotation
         // columns have the grains' length whenever ROT (and ROLL implies ROT).

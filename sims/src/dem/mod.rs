@@ -15,6 +15,7 @@ pub mod forces;
 pub mod grains;
 pub mod lammps;
 pub mod packing;
+pub mod pair_batch;
 pub mod pairs;
 pub mod rng;
 pub mod scene;

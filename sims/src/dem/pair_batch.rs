@@ -1,0 +1,399 @@
+//! The pair pass of the paper's grain law (tangential springs with a Coulomb limit, one
+//! dashpot coefficient for every pair, no rolling torque) on batches of touching pairs in
+//! structure-of-arrays form, so that the compiler vectorises the contact arithmetic across
+//! pairs; where the CPU has AVX2 or AVX-512 the same code is compiled for those as well.
+//!
+//! Each lane does the operations of [`PairLaw::evaluate`] in the same order; its two
+//! conditionals become selects between values that are both computed, which picks the same
+//! bits (no fused multiply–add is ever formed: Rust does not contract), so the results are
+//! bitwise those of the scalar kernel on every CPU (tested below).
+
+use super::contact::pair_law::PairLaw;
+use super::forces::PairOut;
+use super::vec3::{add, dot, scale, sub, V3};
+
+/// Touching pairs per batch.
+pub const BATCH: usize = 64;
+/// Pairs screened per block before their touching ones are batched.
+const SUB: usize = 256;
+
+/// Inputs of a batch: lane l is one touching pair (i, j).
+#[derive(Clone, Copy)]
+pub struct BatchIn {
+    /// x_j − x_i.
+    pub d: [[f64; BATCH]; 3],
+    /// |x_j − x_i|².
+    pub dist2: [f64; BATCH],
+    /// R_i + R_j.
+    pub rs: [f64; BATCH],
+    /// v_i − v_j.
+    pub v: [[f64; BATCH]; 3],
+    /// ω_i R_i + ω_j R_j.
+    pub ws: [[f64; BATCH]; 3],
+    /// Tangential spring before the step.
+    pub h: [[f64; BATCH]; 3],
+}
+
+/// Results of a batch.
+#[derive(Clone, Copy)]
+pub struct BatchOut {
+    /// Force on i.
+    pub f: [[f64; BATCH]; 3],
+    /// n × F_t.
+    pub nft: [[f64; BATCH]; 3],
+    /// Tangential spring after the step.
+    pub h: [[f64; BATCH]; 3],
+}
+
+impl Default for BatchIn {
+    fn default() -> Self {
+        // Padding lanes of a partly filled batch compute on these (finite) values.
+        Self {
+            d: [[1.0; BATCH]; 3],
+            dist2: [3.0; BATCH],
+            rs: [2.0; BATCH],
+            v: [[0.0; BATCH]; 3],
+            ws: [[0.0; BATCH]; 3],
+            h: [[0.0; BATCH]; 3],
+        }
+    }
+}
+
+impl Default for BatchOut {
+    fn default() -> Self {
+        Self {
+            f: [[0.0; BATCH]; 3],
+            nft: [[0.0; BATCH]; 3],
+            h: [[0.0; BATCH]; 3],
+        }
+    }
+}
+
+/// Lane l of the batch: [`PairLaw::evaluate`]`::<true, false>` without branches.
+#[inline(always)]
+fn lane(law: &PairLaw, (eta_n, eta_t): (f64, f64), a: &BatchIn, o: &mut BatchOut, l: usize) {
+    let d = [a.d[0][l], a.d[1][l], a.d[2][l]];
+    let dist = a.dist2[l].sqrt();
+    let inv = 1.0 / dist;
+    let n = [d[0] * inv, d[1] * inv, d[2] * inv];
+    let ws = [a.ws[0][l], a.ws[1][l], a.ws[2][l]];
+    // v_rel = (v_i − v_j) + (ω_i R_i + ω_j R_j) × n.
+    let c = [
+        ws[1] * n[2] - ws[2] * n[1],
+        ws[2] * n[0] - ws[0] * n[2],
+        ws[0] * n[1] - ws[1] * n[0],
+    ];
+    let v = [a.v[0][l] + c[0], a.v[1][l] + c[1], a.v[2][l] + c[2]];
+    let v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    let v_t = [v[0] - n[0] * v_n, v[1] - n[1] * v_n, v[2] - n[2] * v_n];
+    let f_n = law.k_n * (a.rs[l] - dist) + eta_n * v_n;
+    let h = [a.h[0][l], a.h[1][l], a.h[2][l]];
+    let old2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
+    let hn = h[0] * n[0] + h[1] * n[1] + h[2] * n[2];
+    let fs = [h[0] - n[0] * hn, h[1] - n[1] * hn, h[2] - n[2] * hn];
+    let new2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
+    // Keep |F_s| through the rotation (× 1 is exact when there is nothing to rotate).
+    let keep = if new2 > 0.0 {
+        (old2 / new2).sqrt()
+    } else {
+        1.0
+    };
+    let ks = law.k_s_dt;
+    let fs = [
+        fs[0] * keep - v_t[0] * ks,
+        fs[1] * keep - v_t[1] * ks,
+        fs[2] * keep - v_t[2] * ks,
+    ];
+    let ft = [
+        fs[0] - v_t[0] * eta_t,
+        fs[1] - v_t[1] * eta_t,
+        fs[2] - v_t[2] * eta_t,
+    ];
+    // coulomb_cap(|F_t|, μ, F_n), then the sliding rule of PairLaw::evaluate.
+    let f_t = (ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]).sqrt();
+    let limit = law.mu * f_n.max(0.0);
+    let cap = if f_t > limit { limit / f_t } else { 1.0 };
+    let slide = cap < 1.0;
+    let mut ftc = ft;
+    let mut fsc = fs;
+    for k in 0..3 {
+        let capped = ft[k] * cap;
+        ftc[k] = if slide { capped } else { ft[k] };
+        fsc[k] = if slide { capped } else { fs[k] };
+    }
+    for k in 0..3 {
+        o.f[k][l] = n[k] * -f_n + ftc[k];
+        o.h[k][l] = fsc[k];
+    }
+    o.nft[0][l] = n[1] * ftc[2] - n[2] * ftc[1];
+    o.nft[1][l] = n[2] * ftc[0] - n[0] * ftc[2];
+    o.nft[2][l] = n[0] * ftc[1] - n[1] * ftc[0];
+}
+
+#[inline(always)]
+fn batch_generic(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
+    for l in 0..BATCH {
+        lane(law, eta, a, o, l);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn batch_avx2(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
+    batch_generic(law, eta, a, o)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn batch_avx512(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
+    batch_generic(law, eta, a, o)
+}
+
+/// Vector width to compile the batch for, chosen once per pass from what the CPU has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    Baseline,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Isa {
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+
+    /// All the widths this CPU can run (for the equality test).
+    pub fn available() -> Vec<Self> {
+        let mut v = vec![Isa::Baseline];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                v.push(Isa::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                v.push(Isa::Avx512);
+            }
+        }
+        v
+    }
+}
+
+/// Evaluate every lane of `a` into `o`.
+#[inline]
+pub fn evaluate_batch(isa: Isa, law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
+    match isa {
+        Isa::Baseline => batch_generic(law, eta, a, o),
+        // SAFETY: `Isa::detect` / `available` return these only where the CPU has them.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { batch_avx2(law, eta, a, o) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { batch_avx512(law, eta, a, o) },
+    }
+}
+
+/// Columns the batched pair pass reads.
+#[derive(Clone, Copy)]
+pub struct Columns<'a> {
+    pub pos: &'a [V3],
+    pub vel: &'a [V3],
+    pub omega: &'a [V3],
+    pub radius: &'a [f64],
+}
+
+/// One chunk of the pair list: pairs (`pi[k]`, `pj[k]`), results `o[k]`, springs `h[k]`.
+///
+/// # Safety
+/// Every `pi[k]`, `pj[k]` must be below the length of every column of `c`.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn pair_chunk(
+    isa: Isa,
+    law: &PairLaw,
+    eta: (f64, f64),
+    c: Columns<'_>,
+    pi: &[u32],
+    pj: &[u32],
+    o: &mut [PairOut],
+    h: &mut [V3],
+) {
+    let mut a = BatchIn::default();
+    let mut b = BatchOut::default();
+    let mut slot = [0u32; BATCH];
+    let mut m = 0;
+    // SAFETY: the caller's bound on the pair indices.
+    let at = |col: &[V3], k: u32| unsafe { *col.get_unchecked(k as usize) };
+    let at1 = |col: &[f64], k: u32| unsafe { *col.get_unchecked(k as usize) };
+    let gap = |i: u32, j: u32| {
+        let d = sub(at(c.pos, j), at(c.pos, i));
+        let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
+        (d, dot(d, d), ri, rj, ri + rj)
+    };
+    let mut touching = [0u32; SUB];
+    let mut spring = [[0.0; 3]; SUB];
+    for (s, (pi, pj)) in pi.chunks(SUB).zip(pj.chunks(SUB)).enumerate() {
+        let base = s * SUB;
+        // Pass 1, branch-free (touching or not is unpredictable): list the touching pairs
+        // with their springs; every slot gets zeros (a pair apart drops its spring), which
+        // the batches overwrite for the touching ones.
+        let mut nt = 0;
+        for (k, (&i, &j)) in pi.iter().zip(pj).enumerate() {
+            let (_, dist2, _, _, rs) = gap(i, j);
+            let q = nt % SUB; // always nt (< SUB)
+            touching[q] = k as u32;
+            spring[q] = h[base + k];
+            o[base + k] = PairOut::default();
+            h[base + k] = [0.0; 3];
+            nt += (dist2 < rs * rs) as usize;
+        }
+        // Pass 2: the touching pairs into lanes, a batch evaluated whenever it is full.
+        for (&k, hk) in touching[..nt].iter().zip(&spring) {
+            let (i, j) = (pi[k as usize], pj[k as usize]);
+            let (d, dist2, ri, rj, rs) = gap(i, j);
+            let v = sub(at(c.vel, i), at(c.vel, j));
+            let ws = add(scale(at(c.omega, i), ri), scale(at(c.omega, j), rj));
+            let m_ = m % BATCH; // always m (< BATCH); lets the compiler drop the checks
+            for q in 0..3 {
+                a.d[q][m_] = d[q];
+                a.v[q][m_] = v[q];
+                a.ws[q][m_] = ws[q];
+                a.h[q][m_] = hk[q];
+            }
+            a.dist2[m_] = dist2;
+            a.rs[m_] = rs;
+            slot[m_] = (base + k as usize) as u32;
+            m += 1;
+            if m == BATCH {
+                flush(isa, law, eta, &a, &mut b, &slot, o, h);
+                m = 0;
+            }
+        }
+    }
+    if m > 0 {
+        flush(isa, law, eta, &a, &mut b, &slot[..m], o, h);
+    }
+}
+
+/// Evaluate a batch and write lane l's results to pair `slot[l]`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn flush(
+    isa: Isa,
+    law: &PairLaw,
+    eta: (f64, f64),
+    a: &BatchIn,
+    b: &mut BatchOut,
+    slot: &[u32],
+    o: &mut [PairOut],
+    h: &mut [V3],
+) {
+    evaluate_batch(isa, law, eta, a, b);
+    for (l, &k) in slot.iter().enumerate() {
+        let k = k as usize;
+        o[k] = PairOut {
+            force: [b.f[0][l], b.f[1][l], b.f[2][l]],
+            n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
+        };
+        h[k] = [b.h[0][l], b.h[1][l], b.h[2][l]];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::contact::{
+        ContactLaw, DampingModel, NormalModel, RollingModel, TangentialModel,
+    };
+    use crate::dem::vec3::{cross, norm2};
+
+    fn rng(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// Every vector width gives, lane by lane, the bits of the scalar `PairLaw::evaluate`
+    /// (itself tested against `ContactLaw::evaluate`), in stick, slip, fresh contacts
+    /// (zero spring) and tension (F_n < 0).
+    #[test]
+    fn batch_lanes_match_the_scalar_law_on_every_isa() {
+        let law = ContactLaw {
+            normal: NormalModel::Linear { k_n: 1.45e4 },
+            damping: DampingModel::Viscous {
+                beta_n: 0.0912,
+                tangential_fraction: 0.5,
+            },
+            tangential: TangentialModel::LinearHistory {
+                k_s: 1.2e4,
+                mu: 0.445,
+            },
+            rolling: RollingModel::None,
+        };
+        let (dt, m_eff) = (1.6e-7, 2.27e-8);
+        let p = PairLaw::new(&law, dt, Some(m_eff));
+        let eta = p.eta.unwrap();
+        let mut s = 11u64;
+        for isa in Isa::available() {
+            for round in 0..20 {
+                let mut a = BatchIn::default();
+                let mut b = BatchOut::default();
+                let mut want = Vec::new();
+                for l in 0..BATCH {
+                    let rs = 3.2e-4;
+                    let d = [rng(&mut s), rng(&mut s), rng(&mut s)];
+                    let len = rs * (1.0 - 1e-3 * (1.0 + rng(&mut s)));
+                    let d = scale(d, len / norm2(d).sqrt());
+                    let v = scale([rng(&mut s), rng(&mut s), rng(&mut s)], 0.05);
+                    let ws = scale([rng(&mut s), rng(&mut s), rng(&mut s)], 1e-2);
+                    let hk = match (round + l) % 4 {
+                        0 => [0.0; 3],
+                        _ => scale([rng(&mut s), rng(&mut s), rng(&mut s)], 2e-3),
+                    };
+                    for q in 0..3 {
+                        a.d[q][l] = d[q];
+                        a.v[q][l] = v[q];
+                        a.ws[q][l] = ws[q];
+                        a.h[q][l] = hk[q];
+                    }
+                    a.dist2[l] = dot(d, d);
+                    a.rs[l] = rs;
+                    // The scalar kernel as forces::pair_pass calls it.
+                    let dist = a.dist2[l].sqrt();
+                    let n = scale(d, 1.0 / dist);
+                    let v_rel = add(v, cross(ws, n));
+                    let mut h = hk;
+                    let f = p.evaluate::<true, false>(
+                        n,
+                        rs - dist,
+                        v_rel,
+                        eta,
+                        dt,
+                        &mut h,
+                        [0.0; 3],
+                        0.0,
+                        0.0,
+                    );
+                    want.push((f.force, cross(n, f.tangential), h));
+                }
+                evaluate_batch(isa, &p, eta, &a, &mut b);
+                let bits = |v: V3| v.map(f64::to_bits);
+                for (l, (f, nft, h)) in want.into_iter().enumerate() {
+                    let lane = |c: &[[f64; BATCH]; 3]| [c[0][l], c[1][l], c[2][l]];
+                    assert_eq!(bits(lane(&b.f)), bits(f), "{isa:?} lane {l}");
+                    assert_eq!(bits(lane(&b.nft)), bits(nft), "{isa:?} lane {l}");
+                    assert_eq!(bits(lane(&b.h)), bits(h), "{isa:?} lane {l}");
+                }
+            }
+        }
+    }
+}
