@@ -282,12 +282,6 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         !ROLL || inp.rolling.len() == p.len(),
         "rolling torques missing"
     );
-    let (row_start, t_off, t_pairs) = (p.row_start(), p.t_off(), p.t_pairs());
-    let (out, roll) = (inp.out, inp.rolling);
-    let (laws, dt, gravity) = (inp.laws, inp.dt, inp.gravity);
-    let r_w = inp.wall.radius_at(inp.t);
-    let u_r = inp.wall.radial_speed();
-    let present = inp.wall.is_present();
     let Grains {
         pos,
         vel,
@@ -299,56 +293,119 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         torque,
         inv_inertia,
     } = g;
-    let (pos, radius, mass, inv_mass, inv_i) = (
-        &pos[..],
-        &radius[..],
-        &mass[..],
-        &inv_mass[..],
-        &inv_inertia[..],
-    );
     let n_chunks = n.div_ceil(GRAIN_CHUNK);
-    // Grain i: its own columns (`v`, `w` before the kick) and its scratch; returns flags
-    // (bit 0: touches the cylinder, bit 1: escaped).
-    let body = |i: usize, fi: &mut V3, ti: &mut V3, v: &mut V3, w: &mut V3, wh: &mut [V3; 2]| {
-        let m = mass[i];
-        let mut f = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
-        let mut tq = [0.0; 3];
-        let r = radius[i];
-        // Pairs (i, j): + force on i; pairs (j', i): − force, in ascending pair order.
-        // SAFETY: row_start / t_off have n + 1 entries and index `out` / `t_pairs`, whose
-        // entries index `out` (the PairList invariant; `out` has the list's length).
-        let (a, b) = (row_start[i] as usize, row_start[i + 1] as usize);
-        for (k, o) in (a..b).zip(unsafe { out.get_unchecked(a..b) }) {
-            f = add(f, o.force);
-            if ROT {
-                let mut t = scale(o.n_cross_ft, r);
-                if ROLL {
-                    t = add(t, roll[k]);
+    let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
+    force
+        .par_chunks_mut(GRAIN_CHUNK)
+        .zip(vel.par_chunks_mut(GRAIN_CHUNK))
+        .zip(chunks_or_empty(torque, GRAIN_CHUNK, n_chunks))
+        .zip(chunks_or_empty(omega, GRAIN_CHUNK, n_chunks))
+        .zip(chunks_or_empty(wall_hist, GRAIN_CHUNK, n_chunks))
+        .enumerate()
+        .map(|(c, ((((f, v), t), w), wh))| {
+            let (lo, hi) = (c * GRAIN_CHUNK, c * GRAIN_CHUNK + f.len());
+            let cols = ChunkCols {
+                lo,
+                pos: &pos[lo..hi],
+                radius: &radius[lo..hi],
+                mass: &mass[lo..hi],
+                inv_mass: &inv_mass[lo..hi],
+                inv_i: if ROT { &inv_inertia[lo..hi] } else { &[] },
+            };
+            let s = gather_chunk::<ROT, HIST, ROLL, KICK>(inp, cols, f, v, t, w, wh);
+            if let Some(fac) = omega_factor {
+                for wk in w.iter_mut().flatten() {
+                    *wk *= fac;
                 }
-                tq = add(tq, t);
+            }
+            s
+        })
+        .reduce(WallStats::default, WallStats::merge)
+}
+
+/// The read-only columns of grains `lo..lo + pos.len()`.
+#[derive(Clone, Copy)]
+struct ChunkCols<'a> {
+    lo: usize,
+    pos: &'a [V3],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    inv_mass: &'a [f64],
+    /// Empty unless `ROT`.
+    inv_i: &'a [f64],
+}
+
+/// The gather for one chunk of grains: `f`, `v` (and `t`, `w` when `ROT`, `wh` when
+/// `HIST`) are that chunk's columns.
+#[allow(clippy::too_many_arguments)]
+fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
+    inp: &GatherInput<'_>,
+    c: ChunkCols<'_>,
+    f: &mut [V3],
+    v: &mut [V3],
+    t: &mut [V3],
+    w: &mut [V3],
+    wh: &mut [[V3; 2]],
+) -> WallStats {
+    let len = f.len();
+    // Equal lengths up front let the compiler drop the bounds checks in the loop.
+    assert!(v.len() == len && c.pos.len() == len && c.radius.len() == len);
+    assert!(c.mass.len() == len && c.inv_mass.len() == len);
+    assert!(!ROT || (t.len() == len && w.len() == len && c.inv_i.len() == len));
+    assert!(!HIST || wh.len() == len);
+    let p = inp.pairs;
+    let (row_start, t_off, t_pairs) = (p.row_start(), p.t_off(), p.t_pairs());
+    assert!(row_start.len() > c.lo + len && t_off.len() > c.lo + len);
+    let (out, roll) = (inp.out, inp.rolling);
+    let (laws, dt, gravity) = (inp.laws, inp.dt, inp.gravity);
+    let r_w = inp.wall.radius_at(inp.t);
+    let u_r = inp.wall.radial_speed();
+    let present = inp.wall.is_present();
+    let mut stats = WallStats::default();
+    // Stand-in for the wall springs when they are off (never read).
+    let mut wh_off = [[0.0; 3]; 2];
+    for k in 0..len {
+        let i = c.lo + k;
+        let (m, r) = (c.mass[k], c.radius[k]);
+        let mut fi = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
+        let mut tq = [0.0; 3];
+        // Pairs (i, j): + force on i; pairs (j', i): − force, in ascending pair order.
+        // SAFETY: row_start / t_off (checked long enough above) index `out` / `t_pairs`,
+        // whose entries index `out` (the PairList invariant; `out` has the list's length).
+        let (a, b) = (row_start[i] as usize, row_start[i + 1] as usize);
+        for (q, o) in (a..b).zip(unsafe { out.get_unchecked(a..b) }) {
+            fi = add(fi, o.force);
+            if ROT {
+                let mut tp = scale(o.n_cross_ft, r);
+                if ROLL {
+                    tp = add(tp, roll[q]);
+                }
+                tq = add(tq, tp);
             }
         }
         let (a, b) = (t_off[i] as usize, t_off[i + 1] as usize);
-        for &k in unsafe { t_pairs.get_unchecked(a..b) } {
-            let o = unsafe { out.get_unchecked(k as usize) };
-            f = sub(f, o.force);
+        for &q in unsafe { t_pairs.get_unchecked(a..b) } {
+            let o = unsafe { out.get_unchecked(q as usize) };
+            fi = sub(fi, o.force);
             if ROT {
-                let mut t = scale(o.n_cross_ft, r);
+                let mut tp = scale(o.n_cross_ft, r);
                 if ROLL {
-                    t = sub(t, roll[k as usize]);
+                    tp = sub(tp, roll[q as usize]);
                 }
-                tq = add(tq, t);
+                tq = add(tq, tp);
             }
         }
-        let x = pos[i];
-        let ii = if ROT { inv_i[i] } else { 0.0 };
+        let x = c.pos[k];
+        let ii = if ROT { c.inv_i[k] } else { 0.0 };
         let props = (r, m, ii);
-        let (vi, wi) = (*v, if ROT { *w } else { [0.0; 3] });
-        let mut flag = 0u8;
+        let (vi, wi) = (v[k], if ROT { w[k] } else { [0.0; 3] });
+        let whk = if HIST { &mut wh[k] } else { &mut wh_off };
+        // Beyond the floor or the cylinder (counted once).
+        let mut escaped = false;
         // Cheap analytic pre-checks; the gaps themselves come from parry.
         if x[2] < r {
             let gap = floor_gap(x);
-            flag |= ((gap.gap < 0.0) as u8) << 1;
+            escaped |= gap.gap < 0.0;
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
                 &laws.floor,
@@ -359,17 +416,18 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                 r - gap.gap,
                 [0.0; 3],
                 dt,
-                &mut wh[0],
+                &mut whk[0],
             );
-            f = add(f, fw);
+            fi = add(fi, fw);
             tq = add(tq, tw);
         } else if HIST {
-            wh[0] = [0.0; 3];
+            whk[0] = [0.0; 3];
         }
         let lim = r_w - r;
         if present && (lim <= 0.0 || x[0] * x[0] + x[1] * x[1] > lim * lim) {
             let gap = cylinder_gap(r_w, x);
-            flag |= 1 | (((gap.gap < 0.0) as u8) << 1);
+            stats.cylinder_contacts += 1;
+            escaped |= gap.gap < 0.0;
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
                 &laws.cylinder,
@@ -380,56 +438,29 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                 r - gap.gap,
                 scale(nw, u_r),
                 dt,
-                &mut wh[1],
+                &mut whk[1],
             );
-            f = add(f, fw);
+            fi = add(fi, fw);
             tq = add(tq, tw);
         } else if HIST {
-            wh[1] = [0.0; 3];
+            whk[1] = [0.0; 3];
         }
-        *fi = f;
+        stats.escapes += escaped as u64;
+        f[k] = fi;
         if ROT {
-            *ti = tq;
+            t[k] = tq;
         }
         if KICK {
-            let (h, im) = (inp.kick.half_dt, inv_mass[i]);
-            for (vk, fk) in v.iter_mut().zip(&f) {
+            let (h, im) = (inp.kick.half_dt, c.inv_mass[k]);
+            for (vk, fk) in v[k].iter_mut().zip(&fi) {
                 *vk += h * fk * im;
             }
             if ROT {
-                for (wk, tk) in w.iter_mut().zip(&tq) {
+                for (wk, tk) in w[k].iter_mut().zip(&tq) {
                     *wk += h * tk * ii;
                 }
             }
         }
-        flag
-    };
-    let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
-    force
-        .par_chunks_mut(GRAIN_CHUNK)
-        .zip(vel.par_chunks_mut(GRAIN_CHUNK))
-        .zip(chunks_or_empty(torque, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(omega, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(wall_hist, GRAIN_CHUNK, n_chunks))
-        .enumerate()
-        .map(|(c, ((((f, v), t), w), wh))| {
-            let mut s = WallStats::default();
-            // Stand-ins for the columns of effects that are off (never read).
-            let (mut t_off, mut w_off, mut wh_off) = ([0.0; 3], [0.0; 3], [[0.0; 3]; 2]);
-            for k in 0..f.len() {
-                let ti = if ROT { &mut t[k] } else { &mut t_off };
-                let wi = if ROT { &mut w[k] } else { &mut w_off };
-                let whi = if HIST { &mut wh[k] } else { &mut wh_off };
-                let fl = body(c * GRAIN_CHUNK + k, &mut f[k], ti, &mut v[k], wi, whi);
-                s.cylinder_contacts += (fl & 1) as u64;
-                s.escapes += (fl >> 1) as u64;
-            }
-            if let Some(fac) = omega_factor {
-                for wk in w.iter_mut().flatten() {
-                    *wk *= fac;
-                }
-            }
-            s
-        })
-        .reduce(WallStats::default, WallStats::merge)
+    }
+    stats
 }
