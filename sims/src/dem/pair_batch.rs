@@ -12,10 +12,8 @@ use super::contact::pair_law::PairLaw;
 use super::forces::PairOut;
 use super::vec3::{add, dot, scale, sub, V3};
 
-/// Touching pairs per batch.
-pub const BATCH: usize = 64;
-/// Pairs screened per block before their touching ones are batched.
-const SUB: usize = 256;
+/// Pairs screened per block, whose touching ones form one batch.
+pub const BATCH: usize = 128;
 
 /// Inputs of a batch: lane l is one touching pair (i, j).
 #[derive(Clone, Copy)]
@@ -131,22 +129,22 @@ fn lane(law: &PairLaw, (eta_n, eta_t): (f64, f64), a: &BatchIn, o: &mut BatchOut
 }
 
 #[inline(always)]
-fn batch_generic(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
-    for l in 0..BATCH {
+fn batch_generic(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+    for l in 0..lanes.min(BATCH) {
         lane(law, eta, a, o, l);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn batch_avx2(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
-    batch_generic(law, eta, a, o)
+fn batch_avx2(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+    batch_generic(law, eta, a, o, lanes)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn batch_avx512(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
-    batch_generic(law, eta, a, o)
+fn batch_avx512(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+    batch_generic(law, eta, a, o, lanes)
 }
 
 /// Vector width to compile the batch for, chosen once per pass from what the CPU has.
@@ -189,16 +187,25 @@ impl Isa {
     }
 }
 
-/// Evaluate every lane of `a` into `o`.
+/// Evaluate lanes `0..lanes` of `a` into `o` (more lanes may be computed, up to `BATCH`).
 #[inline]
-pub fn evaluate_batch(isa: Isa, law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut) {
+pub fn evaluate_batch(
+    isa: Isa,
+    law: &PairLaw,
+    eta: (f64, f64),
+    a: &BatchIn,
+    o: &mut BatchOut,
+    lanes: usize,
+) {
+    // A whole number of 8-wide vectors: no scalar remainder loop.
+    let lanes = lanes.next_multiple_of(8);
     match isa {
-        Isa::Baseline => batch_generic(law, eta, a, o),
+        Isa::Baseline => batch_generic(law, eta, a, o, lanes),
         // SAFETY: `Isa::detect` / `available` return these only where the CPU has them.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { batch_avx2(law, eta, a, o) },
+        Isa::Avx2 => unsafe { batch_avx2(law, eta, a, o, lanes) },
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { batch_avx512(law, eta, a, o) },
+        Isa::Avx512 => unsafe { batch_avx512(law, eta, a, o, lanes) },
     }
 }
 
@@ -229,81 +236,58 @@ pub unsafe fn pair_chunk(
     let mut a = BatchIn::default();
     let mut b = BatchOut::default();
     let mut slot = [0u32; BATCH];
-    let mut m = 0;
     // SAFETY: the caller's bound on the pair indices.
     let at = |col: &[V3], k: u32| unsafe { *col.get_unchecked(k as usize) };
     let at1 = |col: &[f64], k: u32| unsafe { *col.get_unchecked(k as usize) };
-    let gap = |i: u32, j: u32| {
-        let d = sub(at(c.pos, j), at(c.pos, i));
-        let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
-        (d, dot(d, d), ri, rj, ri + rj)
-    };
-    let mut touching = [0u32; SUB];
-    let mut spring = [[0.0; 3]; SUB];
-    for (s, (pi, pj)) in pi.chunks(SUB).zip(pj.chunks(SUB)).enumerate() {
-        let base = s * SUB;
-        // Pass 1, branch-free (touching or not is unpredictable): list the touching pairs
-        // with their springs; every slot gets zeros (a pair apart drops its spring), which
-        // the batches overwrite for the touching ones.
+    for (s, (pi, pj)) in pi.chunks(BATCH).zip(pj.chunks(BATCH)).enumerate() {
+        let base = s * BATCH;
+        let (ob, hb) = (&mut o[base..base + pi.len()], &mut h[base..base + pi.len()]);
+        // Pass 1, branch-free (touching or not is unpredictable): every pair's geometry
+        // and spring go to lane nt, which only a touching pair keeps; every slot gets zeros
+        // (a pair apart drops its spring), which the batch overwrites for touching ones.
         let mut nt = 0;
-        for (k, (&i, &j)) in pi.iter().zip(pj).enumerate() {
-            let (_, dist2, _, _, rs) = gap(i, j);
-            let q = nt % SUB; // always nt (< SUB)
-            touching[q] = k as u32;
-            spring[q] = h[base + k];
-            o[base + k] = PairOut::default();
-            h[base + k] = [0.0; 3];
+        for (k, (((&i, &j), ok), hk)) in pi
+            .iter()
+            .zip(pj)
+            .zip(ob.iter_mut())
+            .zip(hb.iter_mut())
+            .enumerate()
+        {
+            let d = sub(at(c.pos, j), at(c.pos, i));
+            let dist2 = dot(d, d);
+            let rs = at1(c.radius, i) + at1(c.radius, j);
+            let q = nt % BATCH; // always nt (< BATCH)
+            for x in 0..3 {
+                a.d[x][q] = d[x];
+                a.h[x][q] = hk[x];
+            }
+            a.dist2[q] = dist2;
+            a.rs[q] = rs;
+            slot[q] = k as u32;
+            *ok = PairOut::default();
+            *hk = [0.0; 3];
             nt += (dist2 < rs * rs) as usize;
         }
-        // Pass 2: the touching pairs into lanes, a batch evaluated whenever it is full.
-        for (&k, hk) in touching[..nt].iter().zip(&spring) {
+        // Pass 2: the velocities of the touching pairs, then the batch.
+        for (q, &k) in slot[..nt].iter().enumerate() {
             let (i, j) = (pi[k as usize], pj[k as usize]);
-            let (d, dist2, ri, rj, rs) = gap(i, j);
+            let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
             let v = sub(at(c.vel, i), at(c.vel, j));
             let ws = add(scale(at(c.omega, i), ri), scale(at(c.omega, j), rj));
-            let m_ = m % BATCH; // always m (< BATCH); lets the compiler drop the checks
-            for q in 0..3 {
-                a.d[q][m_] = d[q];
-                a.v[q][m_] = v[q];
-                a.ws[q][m_] = ws[q];
-                a.h[q][m_] = hk[q];
-            }
-            a.dist2[m_] = dist2;
-            a.rs[m_] = rs;
-            slot[m_] = (base + k as usize) as u32;
-            m += 1;
-            if m == BATCH {
-                flush(isa, law, eta, &a, &mut b, &slot, o, h);
-                m = 0;
+            for x in 0..3 {
+                a.v[x][q] = v[x];
+                a.ws[x][q] = ws[x];
             }
         }
-    }
-    if m > 0 {
-        flush(isa, law, eta, &a, &mut b, &slot[..m], o, h);
-    }
-}
-
-/// Evaluate a batch and write lane l's results to pair `slot[l]`.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn flush(
-    isa: Isa,
-    law: &PairLaw,
-    eta: (f64, f64),
-    a: &BatchIn,
-    b: &mut BatchOut,
-    slot: &[u32],
-    o: &mut [PairOut],
-    h: &mut [V3],
-) {
-    evaluate_batch(isa, law, eta, a, b);
-    for (l, &k) in slot.iter().enumerate() {
-        let k = k as usize;
-        o[k] = PairOut {
-            force: [b.f[0][l], b.f[1][l], b.f[2][l]],
-            n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
-        };
-        h[k] = [b.h[0][l], b.h[1][l], b.h[2][l]];
+        evaluate_batch(isa, law, eta, &a, &mut b, nt);
+        for (l, &k) in slot[..nt].iter().enumerate() {
+            let k = k as usize;
+            ob[k] = PairOut {
+                force: [b.f[0][l], b.f[1][l], b.f[2][l]],
+                n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
+            };
+            hb[k] = [b.h[0][l], b.h[1][l], b.h[2][l]];
+        }
     }
 }
 
@@ -385,7 +369,7 @@ mod tests {
                     );
                     want.push((f.force, cross(n, f.tangential), h));
                 }
-                evaluate_batch(isa, &p, eta, &a, &mut b);
+                evaluate_batch(isa, &p, eta, &a, &mut b, BATCH);
                 let bits = |v: V3| v.map(f64::to_bits);
                 for (l, (f, nft, h)) in want.into_iter().enumerate() {
                     let lane = |c: &[[f64; BATCH]; 3]| [c[0][l], c[1][l], c[2][l]];
