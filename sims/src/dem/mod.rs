@@ -6,6 +6,7 @@
 //! - [`scene`]: the `DemScene` spec, validation, cost estimate, time step;
 //! - [`contact`]: the contact law (closed enums) and its pure formulas;
 //! - [`pairs`], [`forces`], [`solver`]: Verlet list with skin, force passes, time step;
+//!   [`pair_batch`]: the paper's grain law on vectorised batches of touching pairs;
 //! - [`packing`]: pluviation and the packing cache; [`lammps`]: LAMMPS data reader;
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
 
