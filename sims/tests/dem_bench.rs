@@ -39,3 +39,52 @@ fn bench_runs_a_few_steps() {
     assert_eq!(r.particles, 10_044);
     assert!(r.particle_steps_per_second > 0.0);
 }
+
+/// The settled column (10,044 grains: 20 grain chunks and about 18 pair chunks, so the
+/// chunked passes really split) gives the same bits on 1, 2 and 4 threads.
+#[test]
+fn bench_column_bitwise_identical_for_1_2_4_threads() {
+    use talus_sims::dem::packing::Packing;
+    use talus_sims::dem::DemSimulation;
+    use talus_sims::sim::Simulation;
+    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
+        eprintln!("skipped: LAMMPS data file not found");
+        return;
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
+                let g = talus_sims::dem::lammps::read_data(&path).unwrap();
+                let packing = Packing {
+                    pos: g.pos,
+                    radius: g.radius,
+                    from_cache: true,
+                    settle_time_s: 0.0,
+                };
+                let mut sim = DemSimulation::from_packing(&s, packing).unwrap();
+                for _ in 0..150 {
+                    sim.step().unwrap();
+                }
+                let v = sim.view();
+                let mut bits: Vec<u64> = v
+                    .position
+                    .iter()
+                    .chain(v.velocity)
+                    .flatten()
+                    .map(|x| x.to_bits())
+                    .collect();
+                for f in &v.extra {
+                    bits.extend(f.values.iter().map(|x| x.to_bits()));
+                }
+                bits
+            })
+    };
+    let one = run(1);
+    assert!(one.iter().any(|&b| f64::from_bits(b) != 0.0 && b != one[0]));
+    assert!(one == run(2), "2 threads differ from 1");
+    assert!(one == run(4), "4 threads differ from 1");
+}
