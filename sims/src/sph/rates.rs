@@ -740,19 +740,58 @@ mod tests {
             .collect()
     }
 
+    /// Uniform numbers in [−½, ½) from a xorshift generator (deterministic test data).
+    fn uniform(mut rng: u64) -> impl FnMut() -> f64 {
+        move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    /// The sweep's constants at spacing `dx`, h = 1.2 dx, sound speed `c0`, δ = 0.1.
+    fn params(dx: f64, c0: f64, beta: f64, gravity: f64, floor: bool) -> Params {
+        let h = 1.2 * dx;
+        let kernel = CubicSpline::new(h);
+        Params {
+            kernel,
+            av: ArtificialViscosity {
+                alpha: 0.5,
+                beta,
+                c: c0,
+                h,
+            },
+            dp: DruckerPrager::from_material(&MaterialSpec::default()),
+            inv_w_dx: 1.0 / kernel.w(dx),
+            as_n: 2.55,
+            gravity,
+            floor,
+            dd: 2.0 * 0.1 * h * c0,
+            dd_eta2: 0.01 * h * h,
+        }
+    }
+
+    /// Neighbour list (skin 0.2 dx), half-pair work arrays and the half-list sweep of `f`.
+    fn sweep_rates(f: &Fields<'_>, p: &Params, fx: Effects, dx: f64) -> Vec<Rate> {
+        let cutoff = p.kernel.support() + 0.2 * dx;
+        let mut grid = CellGrid::new(cutoff);
+        grid.rebuild(f.x);
+        let mut nl = NeighbourList::new();
+        nl.build(&grid, f.x, cutoff, true);
+        let mut hp = HalfPairs::default();
+        hp.rebuild(&nl, f.x.len());
+        let mut out = vec![Rate::default(); f.x.len()];
+        compute(f, &nl, &mut hp, p, fx, &mut out);
+        out
+    }
+
     /// A jittered block of soil on the floor with random velocities and stresses (some
     /// tensile, so the artificial stress acts), next to a row of wall particles.
     #[test]
     fn half_list_sweep_matches_brute_force_over_all_pairs() {
         let dx = 0.01;
-        let h = 1.2 * dx;
-        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut u = || {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut u = uniform(0x9e37_79b9_7f4a_7c15);
         let (mut x, mut v, mut rho, mut sigma, mut mass) = (vec![], vec![], vec![], vec![], vec![]);
         for k in 0..5 {
             for j in 0..6 {
@@ -792,24 +831,7 @@ mod tests {
             tensile.iter().filter(|t| **t).count() > 10,
             "the artificial stress must act"
         );
-        let kernel = CubicSpline::new(h);
-        let material = MaterialSpec::default();
-        let p = Params {
-            kernel,
-            av: ArtificialViscosity {
-                alpha: 0.5,
-                beta: 0.1,
-                c: 10.0,
-                h,
-            },
-            dp: DruckerPrager::from_material(&material),
-            inv_w_dx: 1.0 / kernel.w(dx),
-            as_n: 2.55,
-            gravity: 9.81,
-            floor: true,
-            dd: 2.0 * 0.1 * h * 10.0,
-            dd_eta2: 0.01 * h * h,
-        };
+        let p = params(dx, 10.0, 0.1, 9.81, true);
         let f = Fields {
             x: &x,
             v: &v,
@@ -820,13 +842,6 @@ mod tests {
             tensile: Some(&tensile),
             n_soil,
         };
-        let cutoff = 2.0 * h + 0.2 * dx;
-        let mut grid = CellGrid::new(cutoff);
-        grid.rebuild(&x);
-        let mut nl = NeighbourList::new();
-        nl.build(&grid, &x, cutoff, true);
-        let mut hp = HalfPairs::default();
-        hp.rebuild(&nl, x.len());
         let fx = Effects {
             viscosity: true,
             stress: true,
@@ -834,8 +849,7 @@ mod tests {
             jaumann: true,
             diffusion: true,
         };
-        let mut out = vec![Rate::default(); x.len()];
-        compute(&f, &nl, &mut hp, &p, fx, &mut out);
+        let out = sweep_rates(&f, &p, fx, dx);
         let want = reference(&f, &p);
         let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-10 * scale;
         let scale = |xs: &mut dyn Iterator<Item = f64>| xs.fold(0.0f64, |m, v| m.max(v.abs()));
@@ -874,28 +888,11 @@ mod tests {
     /// dρ/dt of soil at rest (v = 0, σ = 0, so continuity adds nothing) on the lattice `x`
     /// with densities `rho` and volumes dx³, floor off: the density diffusion alone.
     fn diffusion_only(x: &[[f64; 3]], rho: &[f64], dx: f64, on: bool) -> (Vec<f64>, f64) {
-        let h = 1.2 * dx;
         let n = x.len();
         let mass: Vec<f64> = rho.iter().map(|r| r * dx.powi(3)).collect();
         let (v, sigma) = (vec![[0.0; 3]; n], vec![ZERO; n]);
-        let kernel = CubicSpline::new(h);
-        let (delta, c0) = (0.1, 10.0);
-        let p = Params {
-            kernel,
-            av: ArtificialViscosity {
-                alpha: 0.5,
-                beta: 0.0,
-                c: c0,
-                h,
-            },
-            dp: DruckerPrager::from_material(&MaterialSpec::default()),
-            inv_w_dx: 1.0 / kernel.w(dx),
-            as_n: 2.55,
-            gravity: 0.0,
-            floor: false,
-            dd: 2.0 * delta * h * c0,
-            dd_eta2: 0.01 * h * h,
-        };
+        let c0 = 10.0;
+        let p = params(dx, c0, 0.0, 0.0, false);
         let f = Fields {
             x,
             v: &v,
@@ -906,13 +903,6 @@ mod tests {
             tensile: None,
             n_soil: n,
         };
-        let cutoff = 2.0 * h + 0.2 * dx;
-        let mut grid = CellGrid::new(cutoff);
-        grid.rebuild(x);
-        let mut nl = NeighbourList::new();
-        nl.build(&grid, x, cutoff, true);
-        let mut hp = HalfPairs::default();
-        hp.rebuild(&nl, n);
         let fx = Effects {
             viscosity: true,
             stress: false,
@@ -920,9 +910,9 @@ mod tests {
             jaumann: true,
             diffusion: on,
         };
-        let mut out = vec![Rate::default(); n];
-        compute(&f, &nl, &mut hp, &p, fx, &mut out);
-        (out.iter().map(|r| r.drho).collect(), delta * h * c0)
+        let out = sweep_rates(&f, &p, fx, dx);
+        // δ h c₀, the coefficient of the Laplacian the term tends to (`p.dd` = 2 δ h c₀).
+        (out.iter().map(|r| r.drho).collect(), 0.5 * p.dd)
     }
 
     fn cube(m: usize, dx: f64) -> Vec<[f64; 3]> {
@@ -981,13 +971,7 @@ mod tests {
     #[test]
     fn density_diffusion_conserves_sum_of_volume_times_density_rate() {
         let dx = 0.01;
-        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
-        let mut u = || {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut u = uniform(0x2545_f491_4f6c_dd1d);
         let x: Vec<[f64; 3]> = cube(8, dx)
             .iter()
             .map(|p| std::array::from_fn(|k| p[k] + 0.3 * dx * u()))
