@@ -6,6 +6,7 @@
 //! - [`kernel`]: cubic spline; [`rates`]: the neighbour sweep of Eqs. (3), (4), (15) with the
 //!   implicit ghost floor; [`drucker_prager`], [`monaghan_artificial_viscosity`],
 //!   [`gray2001_artificial_stress`]: one physical term each; [`timestep`]: Eqs. (16)–(18);
+//! - [`floor_contact`]: the hard, frictional floor under the ghosts;
 //! - [`simulation`]: `SphSimulation`, the predictor–corrector and the dynamic wall;
 //! - [`bench`]: the paper scene timed in memory.
 //!
@@ -13,10 +14,12 @@
 //! docs): h = 1.2 Δx; α_Π = 0.5; the floor's ghosts are implicit mirror images (no-slip
 //! velocity −v for strain rate and viscosity, mirror velocity for continuity, stress
 //! copied); wall particles keep the geostatic density and stress of their height; soil that
-//! crosses the floor or the wall surface is put back on it at the end of a step.
+//! crosses the floor or the wall surface is put back on it at the end of a step, on the floor
+//! with Coulomb friction tan φ bought by the particle's own weight ([`floor_contact`]).
 
 pub mod bench;
 pub mod drucker_prager;
+pub mod floor_contact;
 pub mod gray2001_artificial_stress;
 pub mod kernel;
 pub mod lattice;

@@ -2,6 +2,7 @@
 //! predictor–corrector (brief §A8) with the time step of Eqs. (16)–(18).
 
 use super::drucker_prager::DruckerPrager;
+use super::floor_contact::floor_contact;
 use super::gray2001_artificial_stress::{artificial_stress, may_be_tensile};
 use super::kernel::CubicSpline;
 use super::lattice;
@@ -22,9 +23,8 @@ mod checkpoint;
 
 /// Lowest height of a soil particle's centre, as a fraction of Δx. A particle whose centre
 /// nears the floor nears its own ghost, whose pair terms vanish with the distance (∇W(0) = 0):
-/// it loses its no-slip friction and is squeezed out from under the pile as a frictionless
-/// bead (cohesionless soil at the apex gets no push from its ghost, so gravity brings it
-/// there). Half a spacing is where the bottom layer starts; 0.4 leaves room for its elastic
+/// it loses its no-slip friction (cohesionless soil at the apex gets no push from its ghost,
+/// so gravity brings it there), and [`floor_contact`] holds it with Coulomb friction. Half a spacing is where the bottom layer starts; 0.4 leaves room for its elastic
 /// settlement (at 0.5 the clamp stiffens the settling column: σ_xx/σ_zz 0.33 instead of 0.43).
 const FLOOR_CONTACT_OVER_DX: f64 = 0.4;
 
@@ -76,6 +76,8 @@ pub struct SphSimulation {
     domain_radius: f64,
     /// Whether the floor exists (always, except in free-space verification).
     floor: bool,
+    /// Coulomb coefficient of the hard floor contact, tan φ.
+    floor_mu: f64,
 }
 
 impl SphSimulation {
@@ -240,6 +242,7 @@ impl SphSimulation {
             touching: false,
             domain_radius: 4.0 * r_final.max(g.r_i_m) + g.h_i_m() * 4.0,
             floor: true,
+            floor_mu: m.friction_deg.to_radians().tan(),
         };
         sim.rebuild();
         sim.evaluate_rates();
@@ -368,6 +371,8 @@ impl SphSimulation {
         let rates = &self.rates;
         let floor = self.floor;
         let z_min = FLOOR_CONTACT_OVER_DX * self.dx;
+        let floor_mu = self.floor_mu;
+        let g_dt = self.params.gravity * h;
         let u_r = self.u_r;
         let wall_radius = self
             .cylinder
@@ -389,9 +394,9 @@ impl SphSimulation {
                 // Applied to the final state of a step only: clamping the predictor's
                 // velocity as well would leave a downward final velocity that never moves
                 // the particle (phantom kinetic energy).
-                if last && floor && x[2] < z_min {
-                    x[2] = z_min;
-                    v[2] = v[2].max(0.0);
+                // The contact is frictional (tan φ), or toe particles at the apex slide on.
+                if last && floor {
+                    floor_contact(x, v, z_min, floor_mu, g_dt);
                 }
                 // Likewise the cylinder: the wall particles push only through their stress,
                 // which is zero at the apex, so soil that reaches the wall surface is put back
