@@ -45,5 +45,27 @@ PY
   done
 done
 echo
+echo "| paper preset | particles | estimated steps | particle-steps/s ($threads threads) | projected wall time [h] |"
+echo "|---|---|---|---|---|"
+# What the paper presets would cost: talus check's estimate (particles x steps to the estimated
+# t_f) over the rate measured on the same column (SPH: the preset's own lattice; DEM: the settled
+# a = 0.55 column for all three, since the rate per particle-step barely depends on size).
+dem_rate=$("$bin" bench dem --aspect 0.55 --steps 5000 --threads "$threads" --json)
+for s in scenes/paper-*.toml; do
+  chk=$("$bin" check "$s" --json)
+  a=$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["scene"].split("-a")[1])' "$chk")
+  if [[ "$s" == *paper-sph-* ]]; then
+    rate=$("$bin" bench sph --aspect "$a" --steps 100 --threads "$threads" --json)
+  else
+    rate=$dem_rate
+  fi
+  python3 - "$chk" "$rate" <<'PY'
+import json, sys
+c, r = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+ps = r["particle_steps_per_second"]
+print(f"| {c['scene']} | {c['particles']} | {c['estimated_steps']} | {ps:.3g} | {c['estimated_particle_steps'] / ps / 3600:.2g} |")
+PY
+done
+echo
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 rm -rf "$out"

@@ -13,10 +13,9 @@
 //! The normal impulse that buys friction is capped at the particle's own weight, g Δt per
 //! step. The load of the soil above reaches the floor through the ghosts' stress, and their
 //! no-slip shear already resists sliding at the soil's strength; the clamp only holds what
-//! the ghost cannot, an unstressed bead resting under its own weight. Uncapped, a particle
-//! squeezed onto the clamp by the soil above (the bottom ring at the wall foot as the wall
-//! leaves) was pinned by friction twice counted, and quick-sph-a0.55 stopped with a step at
-//! its toe and (r_f − r_i)/r_i = 0.27 instead of ≈ 0.5.
+//! the ghost cannot, an unstressed bead resting under its own weight; a particle squeezed onto
+//! the clamp by the soil above would otherwise count its friction twice. (On quick-sph-a0.55
+//! the cap changes little: (r_f − r_i)/r_i = 0.267 capped, 0.268 uncapped, α_r 16.1° both.)
 
 /// Put a particle that crossed below `z_min` back on it, with no downward velocity, and take
 /// off at most `mu` times that normal velocity change, capped at `dv_weight` (g Δt), from its
