@@ -233,9 +233,47 @@ pub unsafe fn pair_chunk(
     o: &mut [PairOut],
     h: &mut [V3],
 ) {
-    let mut a = BatchIn::default();
-    let mut b = BatchOut::default();
-    let mut slot = [0u32; BATCH];
+    SCRATCH.with_borrow_mut(|sc| {
+        // SAFETY: the caller's bound on the pair indices.
+        unsafe { pair_chunk_in(sc, isa, law, eta, c, pi, pj, o, h) }
+    })
+}
+
+/// One thread's batch buffers (23 KiB), filled once and then reused: zeroing them for
+/// every chunk cost a tenth of the step. Padding lanes of a partly filled batch compute on
+/// whatever an earlier batch left there (finite values, the results are not read), so the
+/// results do not depend on what ran before on the thread.
+struct Scratch {
+    a: BatchIn,
+    b: BatchOut,
+    slot: [u32; BATCH],
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Box<Scratch>> = std::cell::RefCell::new(Box::new(Scratch {
+        a: BatchIn::default(),
+        b: BatchOut::default(),
+        slot: [0; BATCH],
+    }));
+}
+
+/// [`pair_chunk`] on given buffers.
+///
+/// # Safety
+/// As [`pair_chunk`].
+#[allow(clippy::too_many_arguments)]
+unsafe fn pair_chunk_in(
+    sc: &mut Scratch,
+    isa: Isa,
+    law: &PairLaw,
+    eta: (f64, f64),
+    c: Columns<'_>,
+    pi: &[u32],
+    pj: &[u32],
+    o: &mut [PairOut],
+    h: &mut [V3],
+) {
+    let Scratch { a, b, slot } = sc;
     // SAFETY: the caller's bound on the pair indices.
     let at = |col: &[V3], k: u32| unsafe { *col.get_unchecked(k as usize) };
     let at1 = |col: &[f64], k: u32| unsafe { *col.get_unchecked(k as usize) };
@@ -269,8 +307,11 @@ pub unsafe fn pair_chunk(
             nt += (dist2 < rs * rs) as usize;
         }
         // Pass 2: the velocities of the touching pairs, then the batch.
+        // SAFETY (here and in the write-back): slot[..nt] was written by this block's pass
+        // 1, with indices k < pi.len() = pj.len() = ob.len() = hb.len().
         for (q, &k) in slot[..nt].iter().enumerate() {
-            let (i, j) = (pi[k as usize], pj[k as usize]);
+            debug_assert!((k as usize) < pi.len());
+            let (i, j) = unsafe { (*pi.get_unchecked(k as usize), *pj.get_unchecked(k as usize)) };
             let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
             let v = sub(at(c.vel, i), at(c.vel, j));
             let ws = add(scale(at(c.omega, i), ri), scale(at(c.omega, j), rj));
@@ -279,14 +320,16 @@ pub unsafe fn pair_chunk(
                 a.ws[x][q] = ws[x];
             }
         }
-        evaluate_batch(isa, law, eta, &a, &mut b, nt);
+        evaluate_batch(isa, law, eta, a, b, nt);
         for (l, &k) in slot[..nt].iter().enumerate() {
             let k = k as usize;
-            ob[k] = PairOut {
-                force: [b.f[0][l], b.f[1][l], b.f[2][l]],
-                n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
-            };
-            hb[k] = [b.h[0][l], b.h[1][l], b.h[2][l]];
+            unsafe {
+                *ob.get_unchecked_mut(k) = PairOut {
+                    force: [b.f[0][l], b.f[1][l], b.f[2][l]],
+                    n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
+                };
+                *hb.get_unchecked_mut(k) = [b.h[0][l], b.h[1][l], b.h[2][l]];
+            }
         }
     }
 }
