@@ -88,3 +88,53 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
     assert!(one == run(2), "2 threads differ from 1");
     assert!(one == run(4), "4 threads differ from 1");
 }
+
+/// The bench's tight skin (0.05 d) misses no contact: a Verlet list that holds every pair
+/// closer than R_i + R_j at every step gives the same touching pairs in the same order
+/// whatever its skin, so 300 steps give the same bits as with LAMMPS's 0.2 d (the extra
+/// listed pairs only add +0.0 to the sums) and as with 2e-5 d, rebuilt every few dozen steps
+/// (the rebuild rule at work; below the scene validator's 0.01, which `from_packing` skips).
+#[test]
+fn bench_skin_gives_the_bits_of_wider_and_tighter_skins() {
+    use talus_sims::dem::packing::Packing;
+    use talus_sims::dem::DemSimulation;
+    use talus_sims::sim::Simulation;
+    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
+        eprintln!("skipped: LAMMPS data file not found");
+        return;
+    };
+    let run = |skin: Option<f64>| {
+        let mut s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
+        if let Some(k) = skin {
+            s.numerics.skin_fraction = k;
+        }
+        let g = talus_sims::dem::lammps::read_data(&path).unwrap();
+        let packing = Packing {
+            pos: g.pos,
+            radius: g.radius,
+            from_cache: true,
+            settle_time_s: 0.0,
+        };
+        let mut sim = DemSimulation::from_packing(&s, packing).unwrap();
+        for _ in 0..300 {
+            sim.step().unwrap();
+        }
+        let v = sim.view();
+        let mut bits: Vec<u64> = v
+            .position
+            .iter()
+            .chain(v.velocity)
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect();
+        for f in &v.extra {
+            bits.extend(f.values.iter().map(|x| x.to_bits()));
+        }
+        (bits, sim.neighbour_builds())
+    };
+    let (bench, _) = run(None);
+    assert!(bench == run(Some(0.2)).0, "skin 0.05 d and 0.2 d differ");
+    let (tiny, builds) = run(Some(2e-5));
+    assert!(builds > 3, "2e-5 d rebuilt only {builds} times");
+    assert!(bench == tiny, "skin 0.05 d and 2e-5 d differ");
+}

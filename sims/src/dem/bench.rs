@@ -2,10 +2,11 @@
 //! contact model (gran/hooke/history: k_n, k_t of Table 1, γ_t = γ_n/2, μ = tan 24°,
 //! e = 0.75; frictional damped floor; frictionless undamped cylinder expanding at
 //! I = 1e-3; dt = t_c/25; no rotational resistance), 1000 untimed steps, then
-//! `steps` timed steps on `threads` threads. Skin 0.1 d (LAMMPS `in.bench`: 0.2 d): on this
-//! settled column the list is built once in 6000 steps at 0.05, 0.1 or 0.2 d, and 0.1 d lists
-//! 3.56 pairs per grain instead of 4.25 (2.17 touch), with the same bits (the rebuild rule
-//! misses no contact); compare LAMMPS with `-var skinfac 0.1` as well.
+//! `steps` timed steps on `threads` threads. Skin 0.05 d (LAMMPS `in.bench` default: 0.2 d):
+//! on this settled column the list is built once in 6000 steps at 0.05, 0.1 or 0.2 d (twice at
+//! 0.02 d), and 0.05 d lists 3.15 pairs per grain instead of 3.56 at 0.1 d and 4.25 at 0.2 d
+//! (2.17 touch), with the same bits (the rebuild rule misses no contact); compare LAMMPS
+//! with `-var skinfac 0.05`.
 
 use super::lammps;
 use super::packing::Packing;
@@ -55,7 +56,7 @@ pub fn bench_scene(a: f64) -> Result<DemScene, SetupError> {
     s.contact.tangential_damping_fraction = 0.5;
     s.effects.rotational_resistance = RotationalResistance::Off;
     s.numerics.dt_factor = 1.0 / 25.0;
-    s.numerics.skin_fraction = 0.1;
+    s.numerics.skin_fraction = 0.05;
     Ok(s)
 }
 
