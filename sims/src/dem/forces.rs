@@ -364,6 +364,8 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK:
     let mut stats = WallStats::default();
     // Stand-in for the wall springs when they are off (never read).
     let mut wh_off = [[0.0; 3]; 2];
+    // Each grain's pair ranges start where the previous grain's end.
+    let (mut row_a, mut t_a) = (row_start[c.lo] as usize, t_off[c.lo] as usize);
     for k in 0..len {
         let i = c.lo + k;
         let (m, r) = (c.mass[k], c.radius[k]);
@@ -372,7 +374,8 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK:
         // Pairs (i, j): + force on i; pairs (j', i): − force, in ascending pair order.
         // SAFETY: row_start / t_off (checked long enough above) index `out` / `t_pairs`,
         // whose entries index `out` (the PairList invariant; `out` has the list's length).
-        let (a, b) = (row_start[i] as usize, row_start[i + 1] as usize);
+        let (a, b) = (row_a, row_start[i + 1] as usize);
+        row_a = b;
         for (q, o) in (a..b).zip(unsafe { out.get_unchecked(a..b) }) {
             fi = add(fi, o.force);
             if ROT {
@@ -383,7 +386,8 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK:
                 tq = add(tq, tp);
             }
         }
-        let (a, b) = (t_off[i] as usize, t_off[i + 1] as usize);
+        let (a, b) = (t_a, t_off[i + 1] as usize);
+        t_a = b;
         for &q in unsafe { t_pairs.get_unchecked(a..b) } {
             let o = unsafe { out.get_unchecked(q as usize) };
             fi = sub(fi, o.force);

@@ -209,20 +209,25 @@ impl Solver {
             .zip(ref_chunks_or_empty(&g.torque, GRAIN_CHUNK, n_chunks))
             .zip(ref_chunks_or_empty(&g.inv_inertia, GRAIN_CHUNK, n_chunks))
             .map(|(((((((x, v), f), im), x0), w), t), ii)| {
+                // Index loops over columns of equal length (checked once): the bounds
+                // checks drop out, and the zipped iterators cost more than the arithmetic.
+                let (len, nw) = (x.len(), w.len());
+                assert!(v.len() == len && f.len() == len && im.len() == len && x0.len() == len);
                 // Empty unless rotation is on.
-                for ((w, t), ii) in w.iter_mut().zip(t).zip(ii) {
-                    for (wk, tk) in w.iter_mut().zip(t) {
-                        *wk += h * tk * ii;
+                assert!(t.len() == nw && ii.len() == nw);
+                for k in 0..nw {
+                    for c in 0..3 {
+                        w[k][c] += h * t[k][c] * ii[k];
                     }
                 }
                 let mut d2_max = 0.0f64;
-                for ((((x, v), f), im), x0) in x.iter_mut().zip(v).zip(f).zip(im).zip(x0) {
-                    for ((xk, vk), fk) in x.iter_mut().zip(v.iter_mut()).zip(f) {
-                        *vk += h * fk * im;
-                        *xk += dt * *vk;
+                for k in 0..len {
+                    for c in 0..3 {
+                        v[k][c] += h * f[k][c] * im[k];
+                        x[k][c] += dt * v[k][c];
                     }
-                    let d2 =
-                        (x[0] - x0[0]).powi(2) + (x[1] - x0[1]).powi(2) + (x[2] - x0[2]).powi(2);
+                    let (p, q) = (x[k], x0[k]);
+                    let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
                     // NaN must not hide behind max(): report it as infinite.
                     d2_max = d2_max.max(if d2.is_nan() { f64::INFINITY } else { d2 });
                 }
