@@ -40,13 +40,45 @@ fn bench_runs_a_few_steps() {
     assert!(r.particle_steps_per_second > 0.0);
 }
 
+/// The bench column (the LAMMPS peer's settled packing) under `scene`, stepped `steps` times:
+/// every bit of positions, velocities and extra fields, and the neighbour-list builds.
+fn bench_column_bits(
+    scene: &talus_sims::dem::DemScene,
+    path: &std::path::Path,
+    steps: usize,
+) -> (Vec<u64>, u64) {
+    use talus_sims::dem::packing::Packing;
+    use talus_sims::dem::DemSimulation;
+    use talus_sims::sim::Simulation;
+    let g = talus_sims::dem::lammps::read_data(path).unwrap();
+    let packing = Packing {
+        pos: g.pos,
+        radius: g.radius,
+        from_cache: true,
+        settle_time_s: 0.0,
+    };
+    let mut sim = DemSimulation::from_packing(scene, packing).unwrap();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let v = sim.view();
+    let mut bits: Vec<u64> = v
+        .position
+        .iter()
+        .chain(v.velocity)
+        .flatten()
+        .map(|x| x.to_bits())
+        .collect();
+    for f in &v.extra {
+        bits.extend(f.values.iter().map(|x| x.to_bits()));
+    }
+    (bits, sim.neighbour_builds())
+}
+
 /// The settled column (10,044 grains: 20 grain chunks and about 18 pair chunks, so the
 /// chunked passes really split) gives the same bits on 1, 2 and 4 threads.
 #[test]
 fn bench_column_bitwise_identical_for_1_2_4_threads() {
-    use talus_sims::dem::packing::Packing;
-    use talus_sims::dem::DemSimulation;
-    use talus_sims::sim::Simulation;
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {
         eprintln!("skipped: LAMMPS data file not found");
         return;
@@ -58,29 +90,7 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
             .unwrap()
             .install(|| {
                 let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
-                let g = talus_sims::dem::lammps::read_data(&path).unwrap();
-                let packing = Packing {
-                    pos: g.pos,
-                    radius: g.radius,
-                    from_cache: true,
-                    settle_time_s: 0.0,
-                };
-                let mut sim = DemSimulation::from_packing(&s, packing).unwrap();
-                for _ in 0..150 {
-                    sim.step().unwrap();
-                }
-                let v = sim.view();
-                let mut bits: Vec<u64> = v
-                    .position
-                    .iter()
-                    .chain(v.velocity)
-                    .flatten()
-                    .map(|x| x.to_bits())
-                    .collect();
-                for f in &v.extra {
-                    bits.extend(f.values.iter().map(|x| x.to_bits()));
-                }
-                bits
+                bench_column_bits(&s, &path, 150).0
             })
     };
     let one = run(1);
@@ -96,9 +106,6 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
 /// (the rebuild rule at work; below the scene validator's 0.01, which `from_packing` skips).
 #[test]
 fn bench_skin_gives_the_bits_of_wider_and_tighter_skins() {
-    use talus_sims::dem::packing::Packing;
-    use talus_sims::dem::DemSimulation;
-    use talus_sims::sim::Simulation;
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {
         eprintln!("skipped: LAMMPS data file not found");
         return;
@@ -108,29 +115,7 @@ fn bench_skin_gives_the_bits_of_wider_and_tighter_skins() {
         if let Some(k) = skin {
             s.numerics.skin_fraction = k;
         }
-        let g = talus_sims::dem::lammps::read_data(&path).unwrap();
-        let packing = Packing {
-            pos: g.pos,
-            radius: g.radius,
-            from_cache: true,
-            settle_time_s: 0.0,
-        };
-        let mut sim = DemSimulation::from_packing(&s, packing).unwrap();
-        for _ in 0..300 {
-            sim.step().unwrap();
-        }
-        let v = sim.view();
-        let mut bits: Vec<u64> = v
-            .position
-            .iter()
-            .chain(v.velocity)
-            .flatten()
-            .map(|x| x.to_bits())
-            .collect();
-        for f in &v.extra {
-            bits.extend(f.values.iter().map(|x| x.to_bits()));
-        }
-        (bits, sim.neighbour_builds())
+        bench_column_bits(&s, &path, 300)
     };
     let (bench, _) = run(None);
     assert!(bench == run(Some(0.2)).0, "skin 0.05 d and 0.2 d differ");
