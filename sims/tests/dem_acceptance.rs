@@ -18,22 +18,16 @@ fn preset(name: &str) -> DemScene {
     s
 }
 
-/// Ignored by default: measured 243 s (first run, pluviation ~100 s of it) on the shared
-/// 2-core machine at load ~11; far over the ~60 s a CI test may take. Run with
+/// Ignored by default (minutes of CPU, over what a CI test may take). Run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
-/// Known state (d = 0.6 mm, centres levelled at h_i − R/2): the run completes (t_f = 0.151 s,
-/// 1,500 grains, zero escapes) with h_f/r_i = 0.561 (passes) and r_f/r_i = 1.42, but
-/// α_r = 39.7° over 4 bins (fails 20°–30°). The repose window [1.5 d, 0.85 h_f] sees only
-/// the steep shoulder; the thin tail is below 1.5 d. With a straightedge at h_i instead, the
-/// same preset gave α_r = 23.8° (3 bins) but h_f/r_i = 0.493: at r_i/d = 9.5 the fit is at
-/// grain-scale noise (the paper has r_i/d = 17.75).
-/// Finer grains (2026-12-14, `talus run scenes/quick-dem-a0.55.toml --set
-/// material.diameter_m=0.4e-3` with all six stiffnesses scaled by (0.4/0.32)², 5,243 grains,
-/// 397,860 steps): h_f/r_i = 0.546, (r_f − r_i)/r_i = 0.578, α_r = 33.3° over 8 bins. The
-/// flank is concave: a shoulder at ~45° below the flat top (the scarp of the active wedge)
-/// and a lower flank at 25.5° (bins under 0.6 h_f), the paper's 24.5° ± 1°. α_r falls with
-/// d (39.7° → 33.3° for d = 0.6 → 0.4 mm) because the shoulder's width is a few grains; the
-/// paper's d = 0.32 mm run (paper-dem-a0.55, ~6.6e10 particle-steps) is the real check.
+/// Known state (2026-12-14, d = 0.6 mm, seed 1, centres levelled at h_i − R/2): with the wall
+/// at I = 2e-3 the run completes (1,333,146 steps, t_f = 0.721 s, 1,500 grains, zero escapes)
+/// with h_f/r_i = 0.557, (r_f − r_i)/r_i = 0.318 and α_r = 27.9°: it passes. With the faster
+/// walls the preset had before, it did not: at I = 2e-2, α_r = 39.7° (h_f/r_i 0.561, a steep
+/// shoulder under the flat top, the scarp of an active wedge the wall outran); at I = 5e-3,
+/// 33.9°. Finer grains at I = 2e-2 (d = 0.4 mm, stiffnesses scaled by (0.4/0.32)², 5,243
+/// grains) gave 33.3°, with a lower flank at 25.5°: finer grains narrow the shoulder, a
+/// slower wall removes most of it.
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {
