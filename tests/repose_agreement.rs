@@ -46,3 +46,36 @@ fn run_and_report_fit_the_same_repose_angle() {
         run.repose_angle_deg
     );
 }
+
+/// The same for an SPH deposit, whose α_r is fitted to the volume-equivalent surface: the
+/// report fits `surface.csv`'s samples (r/r_i, h/r_i as written) over the run's window.
+#[test]
+fn run_and_report_fit_the_same_volume_surface() {
+    use talus_sims::observables::volume_surface::volume_surface;
+    use talus_sims::observables::ReposeSurface;
+    // A coarse truncated cone: six rows (Δx = 5 mm, flat top 0.03 m), 25°.
+    let (dx, r_i) = (0.005, 0.05);
+    let t = 25f64.to_radians().tan();
+    let p = cone_lattice(dx, 0.03, t, 0.03 + 0.04 * t, 0.1, 3);
+    let view = p.view();
+    let profile = deposit_profile(&view, r_i, dx);
+    let run = Deposit::from_view(&view, &profile).unwrap();
+    assert_eq!(run.repose_surface, ReposeSurface::Volume);
+    let s = volume_surface(&view).unwrap();
+    let r: Vec<f64> = s.r_m.iter().map(|v| v / r_i).collect();
+    let h: Vec<f64> = s.h_m.iter().map(|v| v / r_i).collect();
+    let window = (run.window.0 / r_i, run.window.1 / r_i);
+    let report = fit_repose_in(&r, &h, Some(window), "coarse cone").unwrap();
+    assert_eq!(report.points, run.fit_bins);
+    assert!(
+        (report.angle_deg - run.repose_angle_deg).abs() < 0.05,
+        "report {} vs run {}",
+        report.angle_deg,
+        run.repose_angle_deg
+    );
+    assert!(
+        (run.repose_angle_deg - 25.0).abs() < 1.5,
+        "{}",
+        run.repose_angle_deg
+    );
+}

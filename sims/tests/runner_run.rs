@@ -67,6 +67,7 @@ fn a_complete_run_writes_every_file_with_the_cone_it_settles_into() {
         "seed",
         "threads",
         "talus_version",
+        "repose_surface",
     ] {
         assert!(!s[key].is_null(), "summary.json lacks {key}: {s}");
     }
@@ -178,6 +179,10 @@ fn a_complete_run_writes_every_file_with_the_cone_it_settles_into() {
         .map(|x| x.parse().unwrap())
         .collect();
     assert_eq!(last[1], 0.0);
+    // The toy's particles have no radius (SPH-like): α_r went through the volume surface,
+    // which surface.csv holds with the same columns.
+    assert_eq!(s["repose_surface"], "volume");
+    assert!(read(&dir, "surface.csv").starts_with("r_m,h_m,r_over_r_i,h_over_r_i\n"));
 
     // scene.toml is the scene as run: it loads back to the same scene.
     let back: ToyScene = toml::from_str(&read(&dir, "scene.toml")).unwrap();
@@ -201,6 +206,7 @@ fn one_and_two_threads_give_the_same_bits() {
     for f in [
         "history.csv",
         "profile.csv",
+        "surface.csv",
         "frames.pvd",
         "frames/frame_00000.vtu",
         "frames/frame_00002.vtu",

@@ -71,6 +71,41 @@ pub fn repose_profiles(
             ];
             let window = vec![(fit.r_window[0], 0.0), (fit.r_window[1], 0.0)];
             let x_hi = p.r_over_r_i.iter().copied().fold(r_at(0.0), f64::max);
+            let mut series = vec![Series {
+                label: format!("{} final surface", method.label()),
+                points: surface,
+                mark: Mark::Dot,
+                color,
+            }];
+            // An SPH run fits its volume-equivalent surface: draw what the line went through.
+            if let Some(v) = &run.surface {
+                series.push(Series {
+                    label: "volume-equivalent surface (fitted)".into(),
+                    points: v
+                        .r_over_r_i
+                        .iter()
+                        .copied()
+                        .zip(v.h_over_r_i.iter().copied())
+                        .filter(|&(r, _)| r <= 1.05 * x_hi)
+                        .collect(),
+                    mark: Mark::Line,
+                    color,
+                });
+            }
+            series.extend([
+                Series {
+                    label: "repose line (robust fit)".into(),
+                    points: line,
+                    mark: Mark::Line,
+                    color: REPOSE_COLOR,
+                },
+                Series {
+                    label: "fit window".into(),
+                    points: window,
+                    mark: Mark::Circle,
+                    color: FIT_COLOR,
+                },
+            ]);
             Panel {
                 title: format!(
                     "({}) a = {:.2}: α_r = {:.2}° [{:.2}, {:.2}]",
@@ -84,26 +119,7 @@ pub fn repose_profiles(
                 y_desc: "h / r_i (–)".into(),
                 x_range: (0.0, 1.05 * x_hi),
                 y_range: (0.0, 1.15 * h_top.max(1e-3)),
-                series: vec![
-                    Series {
-                        label: format!("{} final surface", method.label()),
-                        points: surface,
-                        mark: Mark::Dot,
-                        color,
-                    },
-                    Series {
-                        label: "repose line (robust fit)".into(),
-                        points: line,
-                        mark: Mark::Line,
-                        color: REPOSE_COLOR,
-                    },
-                    Series {
-                        label: "fit window".into(),
-                        points: window,
-                        mark: Mark::Circle,
-                        color: FIT_COLOR,
-                    },
-                ],
+                series,
                 legend: SeriesLabelPosition::UpperRight,
             }
         })
@@ -111,7 +127,7 @@ pub fn repose_profiles(
     Ok(Figure::drawn(
         id,
         title,
-        "Red: robust least-squares line of the free surface over the window (orange ends): bins outward of the crest with 0.15 h_max ≤ h ≤ 0.85 h_max; 95 % interval in brackets.",
+        "Red: robust least-squares line of the free surface over the window (orange ends): bins outward of the crest with 0.15 h_max ≤ h ≤ 0.85 h_max; 95 % interval in brackets. Where a run wrote surface.csv (SPH), the line goes through its volume-equivalent surface (thin line), else through the particle tops (dots).",
         render_panels(id, &panels, 3, (520, 400))?,
     ))
 }

@@ -12,6 +12,10 @@
 //! instead ([`fit_repose_in`]), and at least 3 are required: the report and the run then fit
 //! the same surface.
 //!
+//! An SPH run fits its volume-equivalent surface (`surface.csv`,
+//! `talus_sims::observables::volume_surface`) instead of the particle tops; the report then
+//! fits that file over the same window.
+//!
 //! **Robust line.** h = c + b r minimises the Huber loss Σ ρ_δ(h_i − c − b r_i) with
 //! δ = 1.345 σ̂ (95 % efficiency for Gaussian noise; Huber 1981), σ̂ = 1.4826 MAD of the ordinary
 //! least-squares residuals, minimised with argmin's Nelder–Mead from the OLS line.
@@ -95,17 +99,14 @@ pub fn fit_repose(r: &[f64], h: &[f64], what: &str) -> Result<ReposeFit, ReportE
     fit_repose_in(r, h, None, what)
 }
 
-/// The repose line of a loaded run: over the bins of its own measurement when its summary
-/// names them (metres → r/r_i), else by the window rule.
+/// The repose line of a loaded run: through the surface its own measurement used (the
+/// volume-equivalent `surface.csv` of an SPH run, else `profile.csv`), over the bins of
+/// that measurement when its summary names them (metres → r/r_i), else by the window rule.
 pub fn fit_run_repose(run: &crate::records::Run) -> Result<ReposeFit, ReportError> {
     let s = &run.summary;
     let given = s.repose_window_m.map(|(a, b)| (a / s.r_i_m, b / s.r_i_m));
-    fit_repose_in(
-        &run.profile.r_over_r_i,
-        &run.profile.h_over_r_i,
-        given,
-        &run.name,
-    )
+    let surface = run.surface.as_ref().unwrap_or(&run.profile);
+    fit_repose_in(&surface.r_over_r_i, &surface.h_over_r_i, given, &run.name)
 }
 
 /// [`fit_repose`] over the bins whose centres lie in `given` (r/r_i, inclusive), when given.

@@ -100,6 +100,19 @@ pub struct History {
     pub h_wall_m: Vec<f64>,
 }
 
+/// `surface.csv` when the run wrote one (same columns as `profile.csv`).
+pub fn read_surface(dir: &Path) -> Result<Option<Profile>, ReportError> {
+    let path = dir.join("surface.csv");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let t = read_table(&path, &PROFILE_COLUMNS)?;
+    Ok(Some(Profile {
+        r_over_r_i: t.column("r_over_r_i"),
+        h_over_r_i: t.column("h_over_r_i"),
+    }))
+}
+
 pub fn read_profile(dir: &Path) -> Result<Profile, ReportError> {
     let t = read_table(&dir.join("profile.csv"), &PROFILE_COLUMNS)?;
     Ok(Profile {

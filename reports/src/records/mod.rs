@@ -20,6 +20,9 @@ pub struct Run {
     pub name: String,
     pub summary: Summary,
     pub profile: Profile,
+    /// `surface.csv`, the volume-equivalent surface an SPH run fits α_r to (None when the
+    /// run did not write one: DEM, or runs of older talus versions).
+    pub surface: Option<Profile>,
     pub history: History,
     pub frames: Vec<FrameRef>,
     /// `scene.toml` as run, for provenance (None when the file is absent).
@@ -37,6 +40,7 @@ pub fn load_run(dir: &Path) -> Result<Run, ReportError> {
     summary::check_status(dir)?;
     let summary = summary::read_summary(dir)?;
     let profile = csv::read_profile(dir)?;
+    let surface = csv::read_surface(dir)?;
     let history = csv::read_history(dir)?;
     let frames = vtu::read_pvd(dir)?;
     let name = dir
@@ -48,6 +52,7 @@ pub fn load_run(dir: &Path) -> Result<Run, ReportError> {
         name,
         summary,
         profile,
+        surface,
         history,
         frames,
         scene_toml: std::fs::read_to_string(dir.join("scene.toml")).ok(),

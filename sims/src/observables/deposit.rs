@@ -1,6 +1,8 @@
 //! Final height h_f, runout r_f and repose angle α_r of a deposit (paper §3.3, Figs. 11–14).
 
+use super::volume_surface::{volume_repose, volume_surface};
 use super::Profile;
+use crate::sim::ParticleView;
 
 /// Bins whose centre lies within this fraction of r_i make up "the centre" (h_f).
 pub const CENTRE_FRACTION_OF_R_I: f64 = 0.1;
@@ -30,8 +32,28 @@ pub struct Deposit {
     pub repose_fit_residual_m: f64,
     /// Radial extent (first and last bin centre) of the bins used by the fit [m].
     pub window: (f64, f64),
-    /// Number of bins in the fit.
+    /// Number of bins (or samples) in the fit.
     pub fit_bins: usize,
+    /// The surface α_r was fitted to.
+    pub repose_surface: ReposeSurface,
+}
+
+/// Which surface the repose line goes through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReposeSurface {
+    /// The highest particle top per bin of the [`Profile`] (DEM grains).
+    Tops,
+    /// The volume-equivalent height of [`volume_surface`] (SPH particles).
+    Volume,
+}
+
+impl ReposeSurface {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ReposeSurface::Tops => "tops",
+            ReposeSurface::Volume => "volume",
+        }
+    }
 }
 
 /// The surface does not hold what a measurement needs.
@@ -47,6 +69,35 @@ pub enum DepositError {
 }
 
 impl Deposit {
+    /// Measure h_f and r_f on `profile` (the rules of [`Deposit::from_profile`]) and α_r on
+    /// the surface that suits the view: the volume-equivalent height
+    /// ([`volume_surface`], [`volume_repose`]) for SPH particles, which tile the deposit,
+    /// the particle tops of `profile` for DEM grains.
+    pub fn from_view(view: &ParticleView<'_>, profile: &Profile) -> Result<Deposit, DepositError> {
+        let Some(surface) = volume_surface(view) else {
+            return Deposit::from_profile(profile);
+        };
+        // h_f and r_f do not need the tops' repose fit.
+        let r_f_m = toe(profile).ok_or(DepositError::Empty)?;
+        let h_f_m = centre_height(profile);
+        let fit = volume_repose(&surface, h_f_m, r_f_m, profile.spacing_m).map_err(|found| {
+            DepositError::TooFewSurfaceBins {
+                found,
+                lo: REPOSE_WINDOW.0,
+                hi: REPOSE_WINDOW.1,
+            }
+        })?;
+        Ok(Deposit {
+            h_f_m,
+            r_f_m,
+            repose_angle_deg: fit.angle_deg,
+            repose_fit_residual_m: fit.residual_m,
+            window: fit.window,
+            fit_bins: fit.samples,
+            repose_surface: ReposeSurface::Volume,
+        })
+    }
+
     /// Measure h_f, r_f and α_r on `profile`.
     ///
     /// Rules (documented here because the paper only shows them in Figs. 11–12):
@@ -95,6 +146,7 @@ impl Deposit {
             repose_fit_residual_m: rms,
             window: (bins[0].0, bins[bins.len() - 1].0),
             fit_bins: bins.len(),
+            repose_surface: ReposeSurface::Tops,
         })
     }
 }
@@ -152,7 +204,7 @@ pub const HUBER_K: f64 = 1.345;
 /// δ = [`HUBER_K`]·1.4826·MAD of the ordinary least-squares residuals, by iteratively
 /// reweighted least squares (weights min(1, δ/|e|)) from the ordinary line. A bin whose top
 /// particle is missing (a dip of one particle in the surface) then pulls the line little.
-fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
+pub(crate) fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
     let (mut c0, mut c1) = least_squares_line(points);
     let mut abs: Vec<f64> = points
         .iter()

@@ -3,6 +3,8 @@
 //!
 //! - [`profile`]: the axisymmetric free surface h(r) ([`deposit_profile`]);
 //! - [`deposit`]: h_f, r_f and the repose angle α_r read from that surface ([`Deposit`]);
+//! - [`volume_surface`]: the volume-equivalent height of an SPH deposit, which α_r is fitted
+//!   to for SPH;
 //! - [`energy`]: ΔE/E_Pi and Lube's runout length d/V_i^(1/3) (§3.3, §3.5);
 //! - [`nondeformed`]: the radius r_n of the undisturbed centre (§3.2, Fig. 10);
 //! - [`probes`]: heights at the centre and at the moving wall for history.csv (Fig. 17).
@@ -15,11 +17,12 @@ pub mod energy;
 pub mod nondeformed;
 pub mod probes;
 pub mod profile;
+pub mod volume_surface;
 
 #[cfg(any(test, feature = "test-support"))]
 pub mod synthetic;
 
-pub use deposit::{Deposit, DepositError};
+pub use deposit::{Deposit, DepositError, ReposeSurface};
 pub use energy::{d_over_cbrt_v, dissipated_energy_ratio};
 pub use nondeformed::{nondeformed_radius, NondeformedRadius, PAPER_STRAIN_THRESHOLDS};
 pub use probes::{h_center, h_wall};

@@ -3,6 +3,7 @@
 use std::fmt::Write;
 
 use super::number::push_f64;
+use crate::observables::volume_surface::VolumeSurface;
 use crate::observables::Profile;
 
 /// One probe of a running simulation (Fig. 17, §3.5).
@@ -65,6 +66,22 @@ pub fn profile_csv(p: &Profile) -> String {
         s.push('\n');
     }
     s
+}
+
+/// `surface.csv`: the volume-equivalent surface h_V(r) of an SPH deposit, the samples its
+/// repose angle is fitted to (`r_m,h_m,r_over_r_i,h_over_r_i`, like `profile.csv`).
+pub fn surface_csv(s: &VolumeSurface, r_i_m: f64) -> String {
+    let mut out = String::from("r_m,h_m,r_over_r_i,h_over_r_i\n");
+    for (&r, &h) in s.r_m.iter().zip(&s.h_m) {
+        for (j, x) in [r, h, r / r_i_m, h / r_i_m].into_iter().enumerate() {
+            if j > 0 {
+                out.push(',');
+            }
+            push_f64(&mut out, x);
+        }
+        out.push('\n');
+    }
+    out
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@ pub use csv::HistoryRow;
 pub use status::{RunState, Status};
 pub use summary::Summary;
 
+use crate::observables::volume_surface::VolumeSurface;
 use crate::observables::Profile;
 use crate::sim::ParticleView;
 
@@ -84,6 +85,11 @@ impl RunDir {
 
     pub fn write_profile(&self, profile: &Profile) -> Result<(), OutputError> {
         self.write("profile.csv", csv::profile_csv(profile).as_bytes())
+    }
+
+    /// Write `surface.csv`, the volume-equivalent surface of an SPH deposit.
+    pub fn write_surface(&self, surface: &VolumeSurface, r_i_m: f64) -> Result<(), OutputError> {
+        self.write("surface.csv", csv::surface_csv(surface, r_i_m).as_bytes())
     }
 
     /// Write the next frame, `frames/frame_NNNNN.vtu`, of `view` at time `t_s`.

@@ -14,7 +14,7 @@ use super::progress::Reporter;
 use super::stop::{StopReason, StopRule};
 use crate::observables::{
     d_over_cbrt_v, deposit_profile, dissipated_energy_ratio, h_center, h_wall, nondeformed_radius,
-    Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
+    volume_surface::volume_surface, Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
 };
 use crate::output::checkpoint::{
     fnv1a64, list_checkpoints, CheckpointError, CheckpointReader, CheckpointWriter,
@@ -600,7 +600,10 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let profile = deposit_profile(&view, r_i, view.spacing_m);
         self.dir.write_profile(&profile)?;
         self.dir.write_history(&self.rows)?;
-        let deposit = Deposit::from_profile(&profile)?;
+        if let Some(surface) = volume_surface(&view) {
+            self.dir.write_surface(&surface, r_i)?;
+        }
+        let deposit = Deposit::from_view(&view, &profile)?;
         let e_pf = sim.energies().potential_j;
         let nondeformed = nondeformed_radius(&view, &PAPER_STRAIN_THRESHOLDS).map(|radii| {
             radii
@@ -644,6 +647,7 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             r_f_m: deposit.r_f_m,
             repose_fit_residual_m: deposit.repose_fit_residual_m,
             repose_window_m: deposit.window,
+            repose_surface: deposit.repose_surface.as_str().into(),
             initial_potential_j: e_pi,
             final_potential_j: e_pf,
         })
