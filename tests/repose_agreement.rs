@@ -31,8 +31,14 @@ fn run_and_report_fit_the_same_repose_angle() {
         .map(|k| profile.r_centre(k) / r_i)
         .collect();
     let h: Vec<f64> = profile.h_m.iter().map(|v| v / r_i).collect();
+    assert_agree(&r, &h, &run, r_i, "cone");
+}
+
+/// The report's fit over (r, h) [r_i] in the run's window uses the run's bins, gives its
+/// angle within 0.05°, and both are the lattice's 25° within 1.5°.
+fn assert_agree(r: &[f64], h: &[f64], run: &Deposit, r_i: f64, what: &str) {
     let window = (run.window.0 / r_i, run.window.1 / r_i);
-    let report = fit_repose_in(&r, &h, Some(window), "cone").unwrap();
+    let report = fit_repose_in(r, h, Some(window), what).unwrap();
     assert_eq!(report.points, run.fit_bins);
     assert!(
         (report.angle_deg - run.repose_angle_deg).abs() < 0.05,
@@ -64,18 +70,5 @@ fn run_and_report_fit_the_same_volume_surface() {
     let s = volume_surface(&view).unwrap();
     let r: Vec<f64> = s.r_m.iter().map(|v| v / r_i).collect();
     let h: Vec<f64> = s.h_m.iter().map(|v| v / r_i).collect();
-    let window = (run.window.0 / r_i, run.window.1 / r_i);
-    let report = fit_repose_in(&r, &h, Some(window), "coarse cone").unwrap();
-    assert_eq!(report.points, run.fit_bins);
-    assert!(
-        (report.angle_deg - run.repose_angle_deg).abs() < 0.05,
-        "report {} vs run {}",
-        report.angle_deg,
-        run.repose_angle_deg
-    );
-    assert!(
-        (run.repose_angle_deg - 25.0).abs() < 1.5,
-        "{}",
-        run.repose_angle_deg
-    );
+    assert_agree(&r, &h, &run, r_i, "coarse cone");
 }

@@ -132,17 +132,11 @@ impl Deposit {
                 hi,
             });
         }
-        let (c0, c1) = huber_line(&bins);
-        let rms = (bins
-            .iter()
-            .map(|&(r, h)| (h - c0 - c1 * r).powi(2))
-            .sum::<f64>()
-            / bins.len() as f64)
-            .sqrt();
+        let (angle, rms) = repose_line(&bins);
         Ok(Deposit {
             h_f_m,
             r_f_m,
-            repose_angle_deg: (-c1).atan().to_degrees(),
+            repose_angle_deg: angle,
             repose_fit_residual_m: rms,
             window: (bins[0].0, bins[bins.len() - 1].0),
             fit_bins: bins.len(),
@@ -200,11 +194,19 @@ fn toe(profile: &Profile) -> Option<f64> {
 /// Gaussian noise; Huber 1981) — the same line as the reports' fit (`talus_reports::fit`).
 pub const HUBER_K: f64 = 1.345;
 
+/// α_r = atan(−c₁) [°] of the [`huber_line`] through `points`, and the RMS vertical misfit
+/// of the points about it [m].
+pub(crate) fn repose_line(points: &[(f64, f64)]) -> (f64, f64) {
+    let (c0, c1) = huber_line(points);
+    let ss: f64 = points.iter().map(|&(r, h)| (h - c0 - c1 * r).powi(2)).sum();
+    ((-c1).atan().to_degrees(), (ss / points.len() as f64).sqrt())
+}
+
 /// Robust line h = c₀ + c₁ r: the minimiser of Σ ρ_δ(h − c₀ − c₁ r) with Huber's ρ_δ,
 /// δ = [`HUBER_K`]·1.4826·MAD of the ordinary least-squares residuals, by iteratively
 /// reweighted least squares (weights min(1, δ/|e|)) from the ordinary line. A bin whose top
 /// particle is missing (a dip of one particle in the surface) then pulls the line little.
-pub(crate) fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
+fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
     let (mut c0, mut c1) = least_squares_line(points);
     let mut abs: Vec<f64> = points
         .iter()

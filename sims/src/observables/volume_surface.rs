@@ -12,7 +12,7 @@
 //! (tests below) the tops underestimate α_r by up to 5°; the volume height stays within
 //! 1.5° from 5 rows up and within 0.5° from 11.
 
-use super::deposit::{huber_line, REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW};
+use super::deposit::{repose_line, REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW};
 use super::radial;
 use crate::sim::ParticleView;
 
@@ -115,16 +115,10 @@ pub fn volume_repose(
     if pts.len() < 3 {
         return Err(pts.len());
     }
-    let (c0, c1) = huber_line(&pts);
-    let rms = (pts
-        .iter()
-        .map(|&(r, h)| (h - c0 - c1 * r).powi(2))
-        .sum::<f64>()
-        / pts.len() as f64)
-        .sqrt();
+    let (angle_deg, residual_m) = repose_line(&pts);
     Ok(VolumeRepose {
-        angle_deg: (-c1).atan().to_degrees(),
-        residual_m: rms,
+        angle_deg,
+        residual_m,
         window: (pts[0].0, pts[pts.len() - 1].0),
         samples: pts.len(),
     })
