@@ -3,3 +3,5 @@
 pub use talus_reports as reports;
 pub use talus_sims as sims;
 pub use talus_theory as theory;
+
+pub mod remeasure;

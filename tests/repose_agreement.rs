@@ -72,3 +72,40 @@ fn run_and_report_fit_the_same_volume_surface() {
     let h: Vec<f64> = s.h_m.iter().map(|v| v / r_i).collect();
     assert_agree(&r, &h, &run, r_i, "coarse cone");
 }
+
+/// `talus::remeasure::remeasure_sph` reads a run's last frame and scene and, with the rules
+/// unchanged since the run, gives the summary's h_f, r_f and α_r within 1e-9 relative (the
+/// frame's positions are printed with round-trip digits).
+#[test]
+fn remeasuring_a_run_gives_its_summary() {
+    let dir = std::env::temp_dir().join(format!("talus-remeasure-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/quick-sph-release-a2.toml"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(["run", scene, "--out", dir.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let (d, _) = talus::remeasure::remeasure_sph(&dir).unwrap();
+    let close = |a: f64, key: &str| {
+        let b = s[key].as_f64().unwrap();
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "{key}: {a} vs {b}"
+        );
+    };
+    close(d.h_f_m, "h_f_m");
+    close(d.r_f_m, "r_f_m");
+    close(d.repose_angle_deg, "repose_angle_deg");
+    assert_eq!(s["repose_surface"], "volume");
+    let _ = std::fs::remove_dir_all(&dir);
+}
