@@ -33,10 +33,13 @@ fn run_with_profile(toml_text: &str) -> (SphScene, Deposit, Profile) {
 ///
 /// α_r is fitted to the volume-equivalent surface (`observables::volume_surface`). With the
 /// highest particle tops per bin this deposit, five particles high, read 16.1°: that rule is
-/// 2° low on average and up to 5° on lattice cones of five or six rows (tested there). The
-/// deposit itself is not a straight cone: its flank steepens toward a toe two to three
-/// spacings high, so α_r depends on the window more than on a real cone (measured
-/// 2026-12-14: 26.7°; h_f/r_i 0.541; (r_f − r_i)/r_i 0.267).
+/// 2° low on average and up to 5° on lattice cones of five or six rows (tested there).
+/// Measured 2026-12-14: α_r 26.7°, h_f/r_i 0.541, (r_f − r_i)/r_i 0.267. The deposit is not a
+/// straight cone: its flank is convex (about 13° on the shoulder, 30° near a toe two to three
+/// spacings high), and the same preset at slower walls (I = 3e-3 … 5e-4) gave surfaces within
+/// 0.4 Δx of this one but α_r of 26.6°, 22.6° and 17.9°: at this resolution α_r carries about
+/// ±4° from the shape and the window alone, so this bound is checked on one deterministic run,
+/// not a margin. (paper-sph-a0.55, 6 rows at Δx = 5 mm: 24.9°.)
 #[test]
 fn quick_a0_55_is_a_truncated_cone_at_the_papers_repose_angle() {
     let (s, d, p) = run_with_profile(include_str!("../../scenes/quick-sph-a0.55.toml"));
