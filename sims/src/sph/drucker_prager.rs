@@ -236,4 +236,43 @@ mod tests {
             prop_assert!(trace(&out) <= m.k_c / m.alpha_phi + 1e-9 * scale);
         }
     }
+
+    proptest! {
+        /// Derived: on the cohesionless cone the largest principal stress is at most
+        /// −p (1 − 2√3 α_φ) (the largest principal deviator is (2/√3)√J₂ ≤ (2/√3)·3 α_φ p),
+        /// which is compressive for α_φ < 1/(2√3), i.e. φ < 36.87°. So after Bui's
+        /// corrections no principal stress is tensile and the artificial stress of
+        /// Gray et al. (2001) does not act on them: for the paper's φ = 30°, c = 0 it is all
+        /// but inert (a quick-sph-a0.55 run with it off: h_f within 2e-7). Beyond 36.87° it acts.
+        #[test]
+        fn no_tensile_principal_stress_on_the_cohesionless_cone_below_36_87_deg(
+            trial in sym_strategy(5e4), phi in 5.0f64..36.8,
+        ) {
+            let out = dp(0.0, phi).return_map(&trial);
+            let scale = 1.0 + trial.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let r = crate::sph::gray2001_artificial_stress::artificial_stress(&out, 1.0, 1.0);
+            prop_assert!(r.iter().all(|v| v.abs() <= 1e-9 * scale), "{:?} -> {:?}", out, r);
+        }
+    }
+
+    /// The bound is sharp: at φ = 45° a state on the cone under triaxial extension has a
+    /// tensile principal stress (σ₁ = −p (1 − 2√3 α_φ) > 0).
+    #[test]
+    fn a_tensile_principal_stress_exists_on_the_cone_above_36_87_deg() {
+        let m = dp(0.0, 45.0);
+        let p = 1000.0;
+        // s = k (2, −1, −1): √J₂ = √3 k on the cone = 3 α_φ p.
+        let k = 3.0 * m.alpha_phi * p / 3f64.sqrt();
+        let sigma: Sym = [-p + 2.0 * k, -p - k, -p - k, 0.0, 0.0, 0.0];
+        assert!(yield_function(&sigma, m.alpha_phi, m.k_c).abs() < 1e-9 * p);
+        let expected = -p * (1.0 - 2.0 * 3f64.sqrt() * m.alpha_phi);
+        assert!(expected > 0.0 && (sigma[0] - expected).abs() < 1e-9 * p);
+        let back = m.return_map(&sigma);
+        assert!(
+            (0..6).all(|k| (back[k] - sigma[k]).abs() < 1e-9 * p),
+            "{back:?}"
+        );
+        let r = crate::sph::gray2001_artificial_stress::artificial_stress(&back, 1.0, 1.0);
+        assert!(r[0] < 0.0, "{r:?}");
+    }
 }
