@@ -2,6 +2,7 @@
 //!   cargo test --release -p talus-sims --test dem_bench -- --ignored --nocapture
 //! Env: DEM_BENCH_STEPS (default 20000), DEM_BENCH_THREADS (default 2), DEM_BENCH_ASPECT (0.55).
 
+use talus_sims::dem::chunks::Chunks;
 use talus_sims::sim::BenchOptions;
 
 fn env<T: std::str::FromStr>(k: &str, d: T) -> T {
@@ -41,11 +42,13 @@ fn bench_runs_a_few_steps() {
 }
 
 /// The bench column (the LAMMPS peer's settled packing) under `scene`, stepped `steps` times:
-/// every bit of positions, velocities and extra fields, and the neighbour-list builds.
+/// every bit of positions, velocities and extra fields, and the neighbour-list builds;
+/// `chunks`: a fixed work split of the parallel passes (`None`: the automatic one).
 fn bench_column_bits(
     scene: &talus_sims::dem::DemScene,
     path: &std::path::Path,
     steps: usize,
+    chunks: Option<Chunks>,
 ) -> (Vec<u64>, u64) {
     use talus_sims::dem::packing::Packing;
     use talus_sims::dem::DemSimulation;
@@ -58,6 +61,7 @@ fn bench_column_bits(
         settle_time_s: 0.0,
     };
     let mut sim = DemSimulation::from_packing(scene, packing).unwrap();
+    sim.set_chunks(chunks);
     for _ in 0..steps {
         sim.step().unwrap();
     }
@@ -75,8 +79,9 @@ fn bench_column_bits(
     (bits, sim.neighbour_builds())
 }
 
-/// The settled column (10,044 grains: 20 grain chunks and about 18 pair chunks, so the
-/// chunked passes really split) gives the same bits on 1, 2 and 4 threads.
+/// The settled column (10,044 grains, ~31,600 pairs: one chunk per pass on 1 thread, 8 on
+/// 2 and 16 on 4, so the chunked passes really split) gives the same bits on 1, 2 and 4
+/// threads.
 #[test]
 fn bench_column_bitwise_identical_for_1_2_4_threads() {
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {
@@ -90,13 +95,43 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
             .unwrap()
             .install(|| {
                 let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
-                bench_column_bits(&s, &path, 150).0
+                bench_column_bits(&s, &path, 150, None).0
             })
     };
     let one = run(1);
     assert!(one.iter().any(|&b| f64::from_bits(b) != 0.0 && b != one[0]));
     assert!(one == run(2), "2 threads differ from 1");
     assert!(one == run(4), "4 threads differ from 1");
+}
+
+/// Per-pair and per-grain results do not depend on where the parallel passes cut their
+/// work: on 2 threads, 77-item chunks (not a multiple of the 8-lane vectors or of the
+/// 128-pair screening blocks, so batches are cut mid-block: 131 grain and ~410 pair
+/// chunks) give the bits of one chunk per pass.
+#[test]
+fn bench_column_bits_do_not_depend_on_the_chunk_size() {
+    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
+        eprintln!("skipped: LAMMPS data file not found");
+        return;
+    };
+    let run = |chunks: Chunks| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(|| {
+                let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
+                bench_column_bits(&s, &path, 150, Some(chunks)).0
+            })
+    };
+    let whole = run(Chunks::fixed(usize::MAX));
+    assert!(whole
+        .iter()
+        .any(|&b| f64::from_bits(b) != 0.0 && b != whole[0]));
+    assert!(
+        whole == run(Chunks::fixed(77)),
+        "77-item chunks differ from one chunk"
+    );
 }
 
 /// The bench's tight skin (0.05 d) misses no contact: a Verlet list that holds every pair
@@ -115,7 +150,7 @@ fn bench_skin_gives_the_bits_of_wider_and_tighter_skins() {
         if let Some(k) = skin {
             s.numerics.skin_fraction = k;
         }
-        bench_column_bits(&s, &path, 300)
+        bench_column_bits(&s, &path, 300, None)
     };
     let (bench, _) = run(None);
     assert!(bench == run(Some(0.2)).0, "skin 0.05 d and 0.2 d differ");

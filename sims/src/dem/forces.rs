@@ -19,11 +19,6 @@ use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
 
-/// Pairs per parallel work item of the pair pass.
-const PAIR_CHUNK: usize = 2048;
-/// Grains per parallel work item of the per-grain passes.
-pub const GRAIN_CHUNK: usize = 512;
-
 /// Per-pair result: the force on i and n × F_t, from which the gather forms the torques
 /// R_i (n × F_t) on i and R_j (n × F_t) on j (the same product, so the same bits, as
 /// [`tangential_torque`]). Zero for pairs not in contact.
@@ -90,7 +85,8 @@ pub fn ref_chunks_or_empty<T: Sync>(
 }
 
 /// Grain–grain pass: `out[k]` (and `rolling[k]`, the rolling torque on i, when `ROLL`) for
-/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`).
+/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`);
+/// `chunk` pairs per parallel work item (any length gives the same bits).
 pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
     g: &Grains,
     pairs: &mut PairList,
@@ -98,7 +94,9 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     rolling: &mut Vec<V3>,
     law: &PairLaw,
     dt: f64,
+    chunk: usize,
 ) {
+    let chunk = chunk.max(1);
     let np = pairs.len();
     out.resize(np, PairOut::default());
     rolling.resize(if ROLL { np } else { 0 }, [0.0; 3]);
@@ -112,7 +110,7 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     if TANG {
         assert_eq!(pairs.history.len(), np, "tangential springs missing");
     }
-    let n_chunks = np.div_ceil(PAIR_CHUNK);
+    let n_chunks = np.div_ceil(chunk);
     let eta_const = law.eta.unwrap_or((0.0, 0.0));
     let (pos, vel, radius) = (&g.pos[..], &g.vel[..], &g.radius[..]);
     let (omega, inv_mass, inv_i) = (&g.omega[..], &g.inv_mass[..], &g.inv_inertia[..]);
@@ -126,10 +124,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             omega,
             radius,
         };
-        out.par_chunks_mut(PAIR_CHUNK)
-            .zip(pi.par_chunks(PAIR_CHUNK))
-            .zip(pj.par_chunks(PAIR_CHUNK))
-            .zip(hist.par_chunks_mut(PAIR_CHUNK))
+        out.par_chunks_mut(chunk)
+            .zip(pi.par_chunks(chunk))
+            .zip(pj.par_chunks(chunk))
+            .zip(hist.par_chunks_mut(chunk))
             .for_each(|(((o, pi), pj), h)| {
                 // SAFETY: the pair indices are < g.len() (checked above), the length of
                 // every column (ROT: the rotation columns exist).
@@ -182,15 +180,15 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             *rt = f.rolling_torque;
         }
     };
-    out.par_chunks_mut(PAIR_CHUNK)
-        .zip(pi.par_chunks(PAIR_CHUNK))
-        .zip(pj.par_chunks(PAIR_CHUNK))
+    out.par_chunks_mut(chunk)
+        .zip(pi.par_chunks(chunk))
+        .zip(pj.par_chunks(chunk))
         .zip(chunks_or_empty(
             if TANG { hist } else { &mut [] },
-            PAIR_CHUNK,
+            chunk,
             n_chunks,
         ))
-        .zip(chunks_or_empty(rolling, PAIR_CHUNK, n_chunks))
+        .zip(chunks_or_empty(rolling, chunk, n_chunks))
         .for_each(|((((o, pi), pj), h), rt)| {
             // Stand-ins for the columns of effects that are off (never read).
             let (mut h_off, mut rt_off) = ([0.0; 3], [0.0; 3]);
@@ -268,12 +266,15 @@ pub struct GatherInput<'a> {
 
 /// Gather: total force (and torque) on every grain, then (`KICK`) the half kick; returns
 /// wall statistics. `wall_hist[i]` holds grain i's floor and cylinder tangential springs
-/// (empty unless `HIST`).
+/// (empty unless `HIST`); `chunk` grains per parallel work item (any length gives the
+/// same bits).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,
     wall_hist: &mut [[V3; 2]],
+    chunk: usize,
 ) -> WallStats {
+    let chunk = chunk.max(1);
     let n = g.len();
     let p = inp.pairs;
     assert_eq!(p.grains(), n, "pair list built for another grain set");
@@ -293,17 +294,17 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         torque,
         inv_inertia,
     } = g;
-    let n_chunks = n.div_ceil(GRAIN_CHUNK);
+    let n_chunks = n.div_ceil(chunk);
     let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
     force
-        .par_chunks_mut(GRAIN_CHUNK)
-        .zip(vel.par_chunks_mut(GRAIN_CHUNK))
-        .zip(chunks_or_empty(torque, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(omega, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(wall_hist, GRAIN_CHUNK, n_chunks))
+        .par_chunks_mut(chunk)
+        .zip(vel.par_chunks_mut(chunk))
+        .zip(chunks_or_empty(torque, chunk, n_chunks))
+        .zip(chunks_or_empty(omega, chunk, n_chunks))
+        .zip(chunks_or_empty(wall_hist, chunk, n_chunks))
         .enumerate()
         .map(|(c, ((((f, v), t), w), wh))| {
-            let (lo, hi) = (c * GRAIN_CHUNK, c * GRAIN_CHUNK + f.len());
+            let (lo, hi) = (c * chunk, c * chunk + f.len());
             let cols = ChunkCols {
                 lo,
                 pos: &pos[lo..hi],

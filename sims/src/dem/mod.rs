@@ -6,11 +6,13 @@
 //! - [`scene`]: the `DemScene` spec, validation, cost estimate, time step;
 //! - [`contact`]: the contact law (closed enums) and its pure formulas;
 //! - [`pairs`], [`forces`], [`solver`]: Verlet list with skin, force passes, time step;
+//!   [`chunks`]: how the parallel passes split their work;
 //!   [`pair_batch`]: the paper's grain law on vectorised batches of touching pairs;
 //! - [`packing`]: pluviation and the packing cache; [`lammps`]: LAMMPS data reader;
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
 
 pub mod bench;
+pub mod chunks;
 pub mod contact;
 pub mod forces;
 pub mod grains;

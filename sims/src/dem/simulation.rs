@@ -1,6 +1,7 @@
 //! `DemSimulation`: a settled column plus the collapse wall, driven by the runner through
 //! [`Simulation`].
 
+use super::chunks::Chunks;
 use super::grains::Grains;
 use super::packing::{self, Packing, Porosity};
 use super::scene::{DemScene, G};
@@ -129,6 +130,12 @@ impl DemSimulation {
     /// Replace gravity (an inclined floor is the same as tilted gravity) [m/s²].
     pub fn set_gravity(&mut self, g: [f64; 3]) {
         self.solver.set_gravity(g);
+    }
+
+    /// Fix the work split of the parallel passes (`None`: from the work and the thread
+    /// count). For tests and profiling: the bits are the same for any split.
+    pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
+        self.solver.chunks = chunks;
     }
 
     /// Mutable access for tests and setups that prescribe initial velocities.

@@ -11,10 +11,11 @@
 //! ω ← f ω                                      (rotational resistance, if on)
 //! ```
 
+use super::chunks::Chunks;
 use super::contact::pair_law::PairLaw;
 use super::forces::{
     chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, PairOut,
-    WallStats, GRAIN_CHUNK,
+    WallStats,
 };
 use super::grains::Grains;
 use super::pairs::PairList;
@@ -59,6 +60,9 @@ pub struct Solver {
     pub omega_factor: Option<f64>,
     pub ledger: Option<EnergyLedger>,
     hist: bool,
+    /// A fixed work split for the parallel passes (tests); `None`: from the work and the
+    /// thread count ([`Chunks::for_work`]). Never changes the bits.
+    pub chunks: Option<Chunks>,
 }
 
 impl Solver {
@@ -98,6 +102,7 @@ impl Solver {
             omega_factor,
             ledger: None,
             hist,
+            chunks: None,
             grains,
         };
         s.pairs.rebuild(&s.grains.pos);
@@ -127,9 +132,21 @@ impl Solver {
         }
     }
 
+    /// The work split of the parallel passes now (the pair count changes at rebuilds).
+    fn split(&self) -> Chunks {
+        self.chunks.unwrap_or_else(|| {
+            Chunks::for_work(
+                self.pairs.len(),
+                self.grains.len(),
+                rayon::current_num_threads(),
+            )
+        })
+    }
+
     /// Forces and torques of the current state; with `KICK` also the closing half kick
     /// (and ω ← f ω) of a step, in the same pass over the grains.
     fn compute_forces<const KICK: bool>(&mut self) {
+        let split = self.split();
         let rot = self.grains.rotation();
         let law = self.pair_law;
         let (tang, roll, eta) = (law.tangential, law.rolling, law.eta.is_some());
@@ -145,7 +162,7 @@ impl Solver {
             ($($rot:literal $tang:literal $roll:literal $eta:literal),*) => {
                 match (rot, tang, roll, eta) {
                     $(($rot, $tang, $roll, $eta) => {
-                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt)
+                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt, split.pairs)
                     })*
                     _ => unreachable!("a torque-free grain set with a torque-giving law"),
                 }
@@ -176,7 +193,7 @@ impl Solver {
         macro_rules! gather {
             ($($rot:literal $hist:literal $roll:literal),*) => {
                 match (rot, self.hist, roll) {
-                    $(($rot, $hist, $roll) => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh),)*
+                    $(($rot, $hist, $roll) => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, split.grains),)*
                     _ => unreachable!("rolling without rotation columns"),
                 }
             };
@@ -193,21 +210,22 @@ impl Solver {
     /// build (infinite if a position is not finite); a maximum is exact in any order.
     fn kick_drift(&mut self) -> f64 {
         let (h, dt) = (0.5 * self.dt, self.dt);
+        let ch = self.split().grains;
         let g = &mut self.grains;
         let x_ref = self.pairs.x_ref();
         if x_ref.len() != g.len() {
             return f64::INFINITY;
         }
-        let n_chunks = g.len().div_ceil(GRAIN_CHUNK);
+        let n_chunks = g.len().div_ceil(ch);
         g.pos
-            .par_chunks_mut(GRAIN_CHUNK)
-            .zip(g.vel.par_chunks_mut(GRAIN_CHUNK))
-            .zip(g.force.par_chunks(GRAIN_CHUNK))
-            .zip(g.inv_mass.par_chunks(GRAIN_CHUNK))
-            .zip(x_ref.par_chunks(GRAIN_CHUNK))
-            .zip(chunks_or_empty(&mut g.omega, GRAIN_CHUNK, n_chunks))
-            .zip(ref_chunks_or_empty(&g.torque, GRAIN_CHUNK, n_chunks))
-            .zip(ref_chunks_or_empty(&g.inv_inertia, GRAIN_CHUNK, n_chunks))
+            .par_chunks_mut(ch)
+            .zip(g.vel.par_chunks_mut(ch))
+            .zip(g.force.par_chunks(ch))
+            .zip(g.inv_mass.par_chunks(ch))
+            .zip(x_ref.par_chunks(ch))
+            .zip(chunks_or_empty(&mut g.omega, ch, n_chunks))
+            .zip(ref_chunks_or_empty(&g.torque, ch, n_chunks))
+            .zip(ref_chunks_or_empty(&g.inv_inertia, ch, n_chunks))
             .map(|(((((((x, v), f), im), x0), w), t), ii)| {
                 // Index loops over columns of equal length (checked once): the bounds
                 // checks drop out, and the zipped iterators cost more than the arithmetic.
