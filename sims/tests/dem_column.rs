@@ -72,6 +72,49 @@ fn bitwise_identical_for_one_and_two_threads() {
         .all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits())));
 }
 
+/// The collapse column after `steps` steps, every bit of x, v and ω; `reopen(k)`: before
+/// step k, take the grains mutably (unchanged), which makes that step open with a pass of
+/// its own instead of the state the previous gather opened.
+fn collapse_bits(steps: usize, reopen: impl Fn(usize) -> bool) -> Vec<u64> {
+    let d = 1e-3;
+    let s = scene(d, 5e-3, 1.0, "[wall]\nmidi_number = 0.05\n");
+    let mut sim = sim(&s, lattice(d, 5e-3, 6, 1.01), d);
+    for k in 0..steps {
+        if reopen(k) {
+            sim.velocities_mut();
+        }
+        sim.step().unwrap();
+    }
+    let v = sim.view();
+    assert_eq!(v.extra.len(), 1, "angular velocity column");
+    v.position
+        .iter()
+        .chain(v.velocity)
+        .flatten()
+        .chain(v.extra[0].values)
+        .map(|x| x.to_bits())
+        .collect()
+}
+
+/// The opening half kick and drift fused into the previous step's gather give the bits of
+/// their own pass at the start of the step (every step, or now and then as after a
+/// checkpoint is loaded), with friction, rotation and ω ← 0.95 ω on.
+#[test]
+fn fused_opening_half_step_gives_the_bits_of_its_own_pass() {
+    let fused = collapse_bits(1500, |_| false);
+    assert!(fused
+        .iter()
+        .any(|&b| f64::from_bits(b) != 0.0 && b != fused[0]));
+    assert!(
+        fused == collapse_bits(1500, |_| true),
+        "own pass every step"
+    );
+    assert!(
+        fused == collapse_bits(1500, |k| k % 7 == 3),
+        "own pass every 7th step"
+    );
+}
+
 /// Run `steps` steps; assert no NaN, KE bounded by `ke_max`, zero escapes.
 fn stays_stable(mut sim: DemSimulation, steps: usize, ke_max: f64, what: &str) {
     for k in 0..steps {

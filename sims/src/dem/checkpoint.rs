@@ -27,7 +27,7 @@ fn mismatch(what: &str, expected: impl ToString, found: impl ToString) -> Checkp
 impl Checkpoint for DemSimulation {
     fn save_state(&self, w: &mut CheckpointWriter) {
         let s = &self.solver;
-        let g = &s.grains;
+        let g = s.grains();
         w.section("dem");
         w.value(g.len() as u64);
         w.value(s.step);
@@ -55,8 +55,8 @@ impl Checkpoint for DemSimulation {
         let s = &mut self.solver;
         r.section("dem")?;
         let n = r.value::<u64>()? as usize;
-        if n != s.grains.len() {
-            return Err(mismatch("DEM grains", s.grains.len(), n));
+        if n != s.grains().len() {
+            return Err(mismatch("DEM grains", s.grains().len(), n));
         }
         s.step = r.value()?;
         s.time = r.value()?;
@@ -70,7 +70,7 @@ impl Checkpoint for DemSimulation {
         let same = radius.len() == n
             && radius
                 .iter()
-                .zip(&s.grains.radius)
+                .zip(&s.grains().radius)
                 .all(|(a, b)| a.to_bits() == b.to_bits());
         if !same {
             return Err(mismatch(
@@ -79,7 +79,7 @@ impl Checkpoint for DemSimulation {
                 "another packing (was the packing cache changed?)",
             ));
         }
-        let g = &mut s.grains;
+        let g = s.grains_mut();
         r.array_exact("DEM positions", &mut g.pos)?;
         r.array_exact("DEM velocities", &mut g.vel)?;
         r.array_exact("DEM forces", &mut g.force)?;

@@ -15,6 +15,7 @@ use super::grains::Grains;
 use super::pair_batch::{pair_chunk, Columns, Isa};
 use super::pairs::PairList;
 use super::vec3::{add, cross, dot, scale, sub, V3};
+use super::verlet::kick_drift_chunk;
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
@@ -264,16 +265,40 @@ pub struct GatherInput<'a> {
     pub kick: Kick,
 }
 
-/// Gather: total force (and torque) on every grain, then (`KICK`) the half kick; returns
-/// wall statistics. `wall_hist[i]` holds grain i's floor and cylinder tangential springs
-/// (empty unless `HIST`); `chunk` grains per parallel work item (any length gives the
-/// same bits).
+/// The next step's opened state: x, v (and ω) after its opening half kick and drift,
+/// which the gather computes when it kicks (`KICK`), fused into the same pass over the
+/// grains instead of a pass of its own at the start of the next step. `omega` is empty
+/// when rotation is off.
+#[derive(Debug, Default, Clone)]
+pub struct Opened {
+    pub pos: Vec<V3>,
+    pub vel: Vec<V3>,
+    pub omega: Vec<V3>,
+}
+
+impl Opened {
+    /// Buffers for `n` grains (`rotation`: with an ω column); allocates only when the size
+    /// changes.
+    pub fn fit(&mut self, n: usize, rotation: bool) {
+        self.pos.resize(n, [0.0; 3]);
+        self.vel.resize(n, [0.0; 3]);
+        self.omega.resize(if rotation { n } else { 0 }, [0.0; 3]);
+    }
+}
+
+/// Gather: total force (and torque) on every grain, then (`KICK`) the closing half kick
+/// and, into `next` (sized by [`Opened::fit`]), the next step's opening half kick and
+/// drift ([`kick_drift_chunk`]). Returns the wall statistics and (`KICK`) the next step's
+/// largest squared displacement since the pair list was built (else 0).
+/// `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty unless
+/// `HIST`); `chunk` grains per parallel work item (any length gives the same bits).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,
     wall_hist: &mut [[V3; 2]],
+    next: &mut Opened,
     chunk: usize,
-) -> WallStats {
+) -> (WallStats, f64) {
     let chunk = chunk.max(1);
     let n = g.len();
     let p = inp.pairs;
@@ -283,6 +308,11 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         !ROLL || inp.rolling.len() == p.len(),
         "rolling torques missing"
     );
+    let x_ref = p.x_ref();
+    if KICK {
+        assert!(next.pos.len() == n && next.vel.len() == n && x_ref.len() == n);
+        assert_eq!(next.omega.len(), if ROT { n } else { 0 });
+    }
     let Grains {
         pos,
         vel,
@@ -296,14 +326,32 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
     } = g;
     let n_chunks = n.div_ceil(chunk);
     let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
+    let (h, dt) = (inp.kick.half_dt, inp.dt);
+    // The next state's columns, absent (never touched) unless KICK.
+    let nx = chunks_or_empty(
+        if KICK { &mut next.pos[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
+    let nv = chunks_or_empty(
+        if KICK { &mut next.vel[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
+    let nw = chunks_or_empty(
+        if KICK { &mut next.omega[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
     force
         .par_chunks_mut(chunk)
         .zip(vel.par_chunks_mut(chunk))
         .zip(chunks_or_empty(torque, chunk, n_chunks))
         .zip(chunks_or_empty(omega, chunk, n_chunks))
         .zip(chunks_or_empty(wall_hist, chunk, n_chunks))
+        .zip(nx.zip(nv).zip(nw))
         .enumerate()
-        .map(|(c, ((((f, v), t), w), wh))| {
+        .map(|(c, (((((f, v), t), w), wh), ((xn, vn), wn)))| {
             let (lo, hi) = (c * chunk, c * chunk + f.len());
             let cols = ChunkCols {
                 lo,
@@ -319,9 +367,22 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                     *wk *= fac;
                 }
             }
-            s
+            let mut d2 = 0.0;
+            if KICK {
+                // The state at the end of this step stays in `g` for the observers; the
+                // next step starts from its copy, opened.
+                xn.copy_from_slice(cols.pos);
+                vn.copy_from_slice(v);
+                wn.copy_from_slice(w);
+                let (x0, im) = (&x_ref[lo..hi], cols.inv_mass);
+                d2 = kick_drift_chunk((h, dt), xn, vn, wn, f, t, im, cols.inv_i, x0);
+            }
+            (s, d2)
         })
-        .reduce(WallStats::default, WallStats::merge)
+        .reduce(
+            || (WallStats::default(), 0.0),
+            |(a, da), (b, db)| (a.merge(b), da.max(db)),
+        )
 }
 
 /// The read-only columns of grains `lo..lo + pos.len()`.

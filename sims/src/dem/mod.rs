@@ -6,7 +6,7 @@
 //! - [`scene`]: the `DemScene` spec, validation, cost estimate, time step;
 //! - [`contact`]: the contact law (closed enums) and its pure formulas;
 //! - [`pairs`], [`forces`], [`solver`]: Verlet list with skin, force passes, time step;
-//!   [`chunks`]: how the parallel passes split their work;
+//!   [`chunks`]: how the parallel passes split their work; [`verlet`]: the opening half step;
 //!   [`pair_batch`]: the paper's grain law on vectorised batches of touching pairs;
 //! - [`packing`]: pluviation and the packing cache; [`lammps`]: LAMMPS data reader;
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
@@ -26,6 +26,7 @@ pub mod setup;
 pub mod simulation;
 pub mod solver;
 pub mod vec3;
+pub mod verlet;
 
 pub use bench::bench;
 pub use scene::{DemScene, EffectsSpec, LayerTags, RotationalResistance};

@@ -237,7 +237,7 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
             )));
         }
     }
-    let g = &sol.grains;
+    let g = sol.grains();
     let top = g
         .pos
         .iter()

@@ -140,7 +140,7 @@ impl DemSimulation {
 
     /// Mutable access for tests and setups that prescribe initial velocities.
     pub fn velocities_mut(&mut self) -> &mut [[f64; 3]] {
-        &mut self.solver.grains.vel
+        &mut self.solver.grains_mut().vel
     }
 }
 
@@ -188,7 +188,7 @@ impl Simulation for DemSimulation {
     }
 
     fn view(&self) -> ParticleView<'_> {
-        let g = &self.solver.grains;
+        let g = self.solver.grains();
         let mut extra = Vec::new();
         if g.rotation() {
             extra.push(Field {

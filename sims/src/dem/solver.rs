@@ -10,16 +10,21 @@
 //! v ← v + ½dt F/m,  ω ← ω + ½dt T/I          (half kick)
 //! ω ← f ω                                      (rotational resistance, if on)
 //! ```
+//!
+//! The first two lines only depend on each grain's own state, so the gather that ends a
+//! step also makes them for the next one, into a second set of columns (the state at the
+//! end of the step stays readable): a step is then two parallel passes, not three.
 
 use super::chunks::Chunks;
 use super::contact::pair_law::PairLaw;
 use super::forces::{
-    chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, PairOut,
-    WallStats,
+    chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, Opened,
+    PairOut, WallStats,
 };
 use super::grains::Grains;
 use super::pairs::PairList;
 use super::vec3::{dot, norm2, sub, V3};
+use super::verlet::kick_drift_chunk;
 use crate::sim::PhysicsError;
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::prelude::*;
@@ -37,7 +42,13 @@ pub struct EnergyLedger {
 
 #[derive(Debug)]
 pub struct Solver {
-    pub grains: Grains,
+    /// The state at the end of the last step (read with [`Self::grains`]; changed only
+    /// through [`Self::grains_mut`], which drops the opened next step).
+    grains: Grains,
+    /// The next step's opening half kick and drift, made by the last step's gather.
+    next: Opened,
+    /// `Some(largest squared displacement)` while `next` holds the opened next step.
+    next_d2: Option<f64>,
     pub pairs: PairList,
     out: Vec<PairOut>,
     /// Rolling torque on i per pair (empty unless the grain law rolls).
@@ -83,6 +94,8 @@ impl Solver {
         let n = grains.len();
         let mut s = Self {
             pairs: PairList::new(r_max, skin, hist),
+            next: Opened::default(),
+            next_d2: None,
             out: Vec::new(),
             rolling: Vec::new(),
             pair_law: PairLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
@@ -116,6 +129,18 @@ impl Solver {
             });
         }
         s
+    }
+
+    /// The grains at the end of the last step.
+    pub fn grains(&self) -> &Grains {
+        &self.grains
+    }
+
+    /// The grains, to change them between steps: the next step then starts with its own
+    /// opening pass instead of the one the last step's gather made.
+    pub fn grains_mut(&mut self) -> &mut Grains {
+        self.next_d2 = None;
+        &mut self.grains
     }
 
     /// Replace gravity and re-evaluate the forces of the current state (restarts the ledger).
@@ -189,27 +214,46 @@ impl Solver {
                 omega_factor: self.omega_factor,
             },
         };
-        let (g, wh) = (&mut self.grains, &mut self.wall_hist[..]);
+        if KICK {
+            self.next.fit(self.grains.len(), rot);
+        }
+        let (g, wh, next) = (&mut self.grains, &mut self.wall_hist[..], &mut self.next);
         macro_rules! gather {
             ($($rot:literal $hist:literal $roll:literal),*) => {
                 match (rot, self.hist, roll) {
-                    $(($rot, $hist, $roll) => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, split.grains),)*
+                    $(($rot, $hist, $roll) => {
+                        gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next, split.grains)
+                    })*
                     _ => unreachable!("rolling without rotation columns"),
                 }
             };
         }
-        self.stats = gather!(
+        let (stats, d2) = gather!(
             false false false, false true false, true false false,
             true true false, true false true, true true true
         );
+        self.stats = stats;
+        self.next_d2 = KICK.then_some(d2);
         self.escapes_total += self.stats.escapes;
     }
 
-    /// Opening half kick and drift in one pass: v ← v + ½dt F/m, ω ← ω + ½dt T/I,
-    /// x ← x + dt v. Returns the largest squared displacement since the last pair-list
-    /// build (infinite if a position is not finite); a maximum is exact in any order.
+    /// Start the step from the state the last gather opened (swapping buffers, no copy);
+    /// returns its largest squared displacement, or `None` if there is none.
+    fn take_opened(&mut self) -> Option<f64> {
+        let d2 = self.next_d2.take()?;
+        let (g, o) = (&mut self.grains, &mut self.next);
+        std::mem::swap(&mut g.pos, &mut o.pos);
+        std::mem::swap(&mut g.vel, &mut o.vel);
+        std::mem::swap(&mut g.omega, &mut o.omega);
+        Some(d2)
+    }
+
+    /// Opening half kick and drift in one pass of its own ([`kick_drift_chunk`]): for the
+    /// first step and after the grains were changed between steps. Returns the largest
+    /// squared displacement since the last pair-list build (infinite if a position is not
+    /// finite); a maximum is exact in any order.
     fn kick_drift(&mut self) -> f64 {
-        let (h, dt) = (0.5 * self.dt, self.dt);
+        let hd = (0.5 * self.dt, self.dt);
         let ch = self.split().grains;
         let g = &mut self.grains;
         let x_ref = self.pairs.x_ref();
@@ -227,36 +271,18 @@ impl Solver {
             .zip(ref_chunks_or_empty(&g.torque, ch, n_chunks))
             .zip(ref_chunks_or_empty(&g.inv_inertia, ch, n_chunks))
             .map(|(((((((x, v), f), im), x0), w), t), ii)| {
-                // Index loops over columns of equal length (checked once): the bounds
-                // checks drop out, and the zipped iterators cost more than the arithmetic.
-                let (len, nw) = (x.len(), w.len());
-                assert!(v.len() == len && f.len() == len && im.len() == len && x0.len() == len);
-                // Empty unless rotation is on.
-                assert!(t.len() == nw && ii.len() == nw);
-                for k in 0..nw {
-                    for c in 0..3 {
-                        w[k][c] += h * t[k][c] * ii[k];
-                    }
-                }
-                let mut d2_max = 0.0f64;
-                for k in 0..len {
-                    for c in 0..3 {
-                        v[k][c] += h * f[k][c] * im[k];
-                        x[k][c] += dt * v[k][c];
-                    }
-                    let (p, q) = (x[k], x0[k]);
-                    let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
-                    // NaN must not hide behind max(): report it as infinite.
-                    d2_max = d2_max.max(if d2.is_nan() { f64::INFINITY } else { d2 });
-                }
-                d2_max
+                kick_drift_chunk(hd, x, v, w, f, t, im, ii, x0)
             })
             .reduce(|| 0.0, f64::max)
     }
 
-    /// One velocity-Verlet step (three passes over the grains and pairs).
+    /// One velocity-Verlet step: two passes (pairs; gather with both half kicks), the
+    /// opening half kick and drift having been made by the last step's gather.
     pub fn step(&mut self) -> Result<(), PhysicsError> {
-        let d2 = self.kick_drift();
+        let d2 = match self.take_opened() {
+            Some(d2) => d2,
+            None => self.kick_drift(),
+        };
         if !d2.is_finite() {
             return Err(self.non_finite());
         }
