@@ -15,7 +15,7 @@ use super::grains::Grains;
 use super::pair_batch::{pair_chunk, Columns, Isa};
 use super::pairs::PairList;
 use super::vec3::{add, cross, dot, scale, sub, V3};
-use super::verlet::kick_drift_chunk;
+use super::verlet::{open_chunk, Ended};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
@@ -68,20 +68,6 @@ pub fn chunks_or_empty<T: Send>(
     } else {
         debug_assert_eq!(v.len().div_ceil(ch), n_chunks);
         Either::Left(v.par_chunks_mut(ch))
-    }
-}
-
-/// Read-only counterpart of [`chunks_or_empty`].
-pub fn ref_chunks_or_empty<T: Sync>(
-    v: &[T],
-    ch: usize,
-    n_chunks: usize,
-) -> impl IndexedParallelIterator<Item = &[T]> {
-    if v.is_empty() {
-        Either::Right((0..n_chunks).into_par_iter().map(|_| <&[T]>::default()))
-    } else {
-        debug_assert_eq!(v.len().div_ceil(ch), n_chunks);
-        Either::Left(v.par_chunks(ch))
     }
 }
 
@@ -288,7 +274,7 @@ impl Opened {
 
 /// Gather: total force (and torque) on every grain, then (`KICK`) the closing half kick
 /// and, into `next` (sized by [`Opened::fit`]), the next step's opening half kick and
-/// drift ([`kick_drift_chunk`]). Returns the wall statistics and (`KICK`) the next step's
+/// drift ([`open_chunk`]). Returns the wall statistics and (`KICK`) the next step's
 /// largest squared displacement since the pair list was built (else 0).
 /// `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty unless
 /// `HIST`); `chunk` grains per parallel work item (any length gives the same bits).
@@ -369,13 +355,18 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
             }
             let mut d2 = 0.0;
             if KICK {
-                // The state at the end of this step stays in `g` for the observers; the
-                // next step starts from its copy, opened.
-                xn.copy_from_slice(cols.pos);
-                vn.copy_from_slice(v);
-                wn.copy_from_slice(w);
-                let (x0, im) = (&x_ref[lo..hi], cols.inv_mass);
-                d2 = kick_drift_chunk((h, dt), xn, vn, wn, f, t, im, cols.inv_i, x0);
+                // The state at the end of this step stays in `g` for the observers.
+                let e = Ended {
+                    x: cols.pos,
+                    v,
+                    w,
+                    f,
+                    t,
+                    im: cols.inv_mass,
+                    ii: cols.inv_i,
+                    x0: &x_ref[lo..hi],
+                };
+                d2 = open_chunk((h, dt), e, xn, vn, wn);
             }
             (s, d2)
         })

@@ -18,13 +18,12 @@
 use super::chunks::Chunks;
 use super::contact::pair_law::PairLaw;
 use super::forces::{
-    chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, Opened,
-    PairOut, WallStats,
+    chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, PairOut, WallStats,
 };
 use super::grains::Grains;
 use super::pairs::PairList;
 use super::vec3::{dot, norm2, sub, V3};
-use super::verlet::kick_drift_chunk;
+use super::verlet::{open_chunk, Ended};
 use crate::sim::PhysicsError;
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::prelude::*;
@@ -237,52 +236,60 @@ impl Solver {
         self.escapes_total += self.stats.escapes;
     }
 
-    /// Start the step from the state the last gather opened (swapping buffers, no copy);
-    /// returns its largest squared displacement, or `None` if there is none.
-    fn take_opened(&mut self) -> Option<f64> {
-        let d2 = self.next_d2.take()?;
+    /// The opening half kick and drift in a pass of its own, into `next` (for the first
+    /// step, and after the grains were changed between steps); x_ref of another grain
+    /// count reports an infinite displacement (a rebuild).
+    fn open_next(&mut self) {
+        let hd = (0.5 * self.dt, self.dt);
+        let ch = self.split().grains;
+        let g = &self.grains;
+        self.next.fit(g.len(), g.rotation());
+        let x_ref = self.pairs.x_ref();
+        if x_ref.len() != g.len() {
+            self.next.pos.copy_from_slice(&g.pos);
+            self.next.vel.copy_from_slice(&g.vel);
+            self.next.omega.copy_from_slice(&g.omega);
+            self.next_d2 = Some(f64::INFINITY);
+            return;
+        }
+        let n_chunks = g.len().div_ceil(ch);
+        let Opened { pos, vel, omega } = &mut self.next;
+        let d2 = pos
+            .par_chunks_mut(ch)
+            .zip(vel.par_chunks_mut(ch))
+            .zip(chunks_or_empty(omega, ch, n_chunks))
+            .enumerate()
+            .map(|(c, ((xn, vn), wn))| {
+                let (lo, hi) = (c * ch, c * ch + xn.len());
+                let e = Ended {
+                    x: &g.pos[lo..hi],
+                    v: &g.vel[lo..hi],
+                    w: part(&g.omega, lo, hi),
+                    f: &g.force[lo..hi],
+                    t: part(&g.torque, lo, hi),
+                    im: &g.inv_mass[lo..hi],
+                    ii: part(&g.inv_inertia, lo, hi),
+                    x0: &x_ref[lo..hi],
+                };
+                open_chunk(hd, e, xn, vn, wn)
+            })
+            .reduce(|| 0.0, f64::max);
+        self.next_d2 = Some(d2);
+    }
+
+    /// One velocity-Verlet step: two passes (pairs; gather with both half kicks), the
+    /// opening half kick and drift having been made by the last step's gather (else by a
+    /// pass of its own).
+    pub fn step(&mut self) -> Result<(), PhysicsError> {
+        if self.next_d2.is_none() {
+            self.open_next();
+        }
+        // Start from the opened state: swap the columns, no copy.
+        let d2 = self.next_d2.take().unwrap_or(f64::INFINITY);
         let (g, o) = (&mut self.grains, &mut self.next);
         std::mem::swap(&mut g.pos, &mut o.pos);
         std::mem::swap(&mut g.vel, &mut o.vel);
         std::mem::swap(&mut g.omega, &mut o.omega);
-        Some(d2)
-    }
-
-    /// Opening half kick and drift in one pass of its own ([`kick_drift_chunk`]): for the
-    /// first step and after the grains were changed between steps. Returns the largest
-    /// squared displacement since the last pair-list build (infinite if a position is not
-    /// finite); a maximum is exact in any order.
-    fn kick_drift(&mut self) -> f64 {
-        let hd = (0.5 * self.dt, self.dt);
-        let ch = self.split().grains;
-        let g = &mut self.grains;
-        let x_ref = self.pairs.x_ref();
-        if x_ref.len() != g.len() {
-            return f64::INFINITY;
-        }
-        let n_chunks = g.len().div_ceil(ch);
-        g.pos
-            .par_chunks_mut(ch)
-            .zip(g.vel.par_chunks_mut(ch))
-            .zip(g.force.par_chunks(ch))
-            .zip(g.inv_mass.par_chunks(ch))
-            .zip(x_ref.par_chunks(ch))
-            .zip(chunks_or_empty(&mut g.omega, ch, n_chunks))
-            .zip(ref_chunks_or_empty(&g.torque, ch, n_chunks))
-            .zip(ref_chunks_or_empty(&g.inv_inertia, ch, n_chunks))
-            .map(|(((((((x, v), f), im), x0), w), t), ii)| {
-                kick_drift_chunk(hd, x, v, w, f, t, im, ii, x0)
-            })
-            .reduce(|| 0.0, f64::max)
-    }
-
-    /// One velocity-Verlet step: two passes (pairs; gather with both half kicks), the
-    /// opening half kick and drift having been made by the last step's gather.
-    pub fn step(&mut self) -> Result<(), PhysicsError> {
-        let d2 = match self.take_opened() {
-            Some(d2) => d2,
-            None => self.kick_drift(),
-        };
         if !d2.is_finite() {
             return Err(self.non_finite());
         }
@@ -390,6 +397,15 @@ impl Solver {
             + self.kinetic_rot_j().unwrap_or(0.0)
             + self.potential_j()
             + self.elastic_j()
+    }
+}
+
+/// `col[lo..hi]`, or empty for an absent (empty) column.
+fn part<T>(col: &[T], lo: usize, hi: usize) -> &[T] {
+    if col.is_empty() {
+        &[]
+    } else {
+        &col[lo..hi]
     }
 }
 
