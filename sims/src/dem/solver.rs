@@ -237,8 +237,9 @@ impl Solver {
     }
 
     /// The opening half kick and drift in a pass of its own, into `next` (for the first
-    /// step, and after the grains were changed between steps); x_ref of another grain
-    /// count reports an infinite displacement (a rebuild).
+    /// step, and after the grains were changed between steps). A pair list of another grain
+    /// count (never built so: the grain set is fixed) reports an infinite displacement,
+    /// which fails the step, as a non-finite position does.
     fn open_next(&mut self) {
         let hd = (0.5 * self.dt, self.dt);
         let ch = self.split().grains;
