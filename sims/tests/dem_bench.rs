@@ -79,9 +79,9 @@ fn bench_column_bits(
     (bits, sim.neighbour_builds())
 }
 
-/// The settled column (10,044 grains, ~31,600 pairs: one chunk per pass on 1 thread, 8 on
-/// 2 and 16 on 4, so the chunked passes really split) gives the same bits on 1, 2 and 4
-/// threads.
+/// The settled column (10,044 grains, ~31,600 pairs: one chunk per pass on 1 thread, 16
+/// on 2 and about 32 on 4, so the chunked passes really split) gives the same bits on 1, 2
+/// and 4 threads.
 #[test]
 fn bench_column_bitwise_identical_for_1_2_4_threads() {
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {

@@ -7,8 +7,9 @@
 //! split never changes the bits (tested: `sims/tests/dem_bench.rs`, the chunk-size test).
 
 /// Work items per thread: enough for stealing to balance, few enough that each still
-/// outweighs its fork/join (about a microsecond).
-pub const CHUNKS_PER_THREAD: usize = 4;
+/// outweighs its fork/join (about a microsecond). Measured on 2 threads (quick column and
+/// bench column, interleaved, noisy shared machine): 8 a few per cent faster than 4.
+pub const CHUNKS_PER_THREAD: usize = 8;
 /// Smallest pair chunk (~5 µs of work at ~20 ns per pair).
 pub const PAIR_FLOOR: usize = 256;
 /// Smallest grain chunk (~4 µs of gather at ~30 ns per grain).
@@ -71,29 +72,30 @@ mod tests {
 
     #[test]
     fn small_work_is_split_evenly_into_a_few_chunks_per_thread() {
-        // The quick column: 5,100 pairs, 1,624 grains on 2 threads → 8 chunks each
-        // (5100 / 8 = 637.5 → 640 pairs; 1624 / 8 = 203 → 208 grains).
+        // The quick column: 5,100 pairs, 1,624 grains on 2 threads, 16 chunks aimed at:
+        // 5100 / 16 = 319 → 384 pairs (whole blocks), 14 chunks; 1624 / 16 = 102, raised
+        // to the floor of 128 grains, 13 chunks.
         let c = Chunks::for_work(5100, 1624, 2);
         assert_eq!(
             c,
             Chunks {
-                pairs: 640,
-                grains: 208
+                pairs: 384,
+                grains: 128
             }
         );
-        assert_eq!(5100usize.div_ceil(c.pairs), 8);
-        assert_eq!(1624usize.div_ceil(c.grains), 8);
+        assert_eq!(5100usize.div_ceil(c.pairs), 14);
+        assert_eq!(1624usize.div_ceil(c.grains), 13);
     }
 
     #[test]
     fn floors_alignment_and_tiny_work() {
-        // 300 grains on 4 threads: 300 / 16 = 19, raised to the floor 128.
+        // 300 grains on 4 threads: 300 / 32 = 10, raised to the floor 128.
         assert_eq!(chunk_len(300, 4, GRAIN_FLOOR, 8), 128);
         // Fewer items than the floor: one chunk of all of them.
         assert_eq!(chunk_len(50, 2, GRAIN_FLOOR, 8), 50);
         assert_eq!(chunk_len(0, 2, GRAIN_FLOOR, 8), 1);
-        // Large work: n / (4 threads), rounded up to the alignment.
-        assert_eq!(chunk_len(31_600, 2, PAIR_FLOOR, 128), 3968);
+        // Large work (the bench column's pairs): 31600 / 16 = 1975, rounded up to 2048.
+        assert_eq!(chunk_len(31_600, 2, PAIR_FLOOR, 128), 2048);
         assert_eq!(
             Chunks::fixed(0),
             Chunks {
