@@ -15,14 +15,10 @@ use super::grains::Grains;
 use super::pair_batch::{pair_chunk, Columns, Isa};
 use super::pairs::PairList;
 use super::vec3::{add, cross, dot, scale, sub, V3};
+use super::verlet::{open_chunk, Ended};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
-
-/// Pairs per parallel work item of the pair pass.
-const PAIR_CHUNK: usize = 2048;
-/// Grains per parallel work item of the per-grain passes.
-pub const GRAIN_CHUNK: usize = 512;
 
 /// Per-pair result: the force on i and n × F_t, from which the gather forms the torques
 /// R_i (n × F_t) on i and R_j (n × F_t) on j (the same product, so the same bits, as
@@ -75,22 +71,9 @@ pub fn chunks_or_empty<T: Send>(
     }
 }
 
-/// Read-only counterpart of [`chunks_or_empty`].
-pub fn ref_chunks_or_empty<T: Sync>(
-    v: &[T],
-    ch: usize,
-    n_chunks: usize,
-) -> impl IndexedParallelIterator<Item = &[T]> {
-    if v.is_empty() {
-        Either::Right((0..n_chunks).into_par_iter().map(|_| <&[T]>::default()))
-    } else {
-        debug_assert_eq!(v.len().div_ceil(ch), n_chunks);
-        Either::Left(v.par_chunks(ch))
-    }
-}
-
 /// Grain–grain pass: `out[k]` (and `rolling[k]`, the rolling torque on i, when `ROLL`) for
-/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`).
+/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`);
+/// `chunk` pairs per parallel work item (any length gives the same bits).
 pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
     g: &Grains,
     pairs: &mut PairList,
@@ -98,7 +81,9 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     rolling: &mut Vec<V3>,
     law: &PairLaw,
     dt: f64,
+    chunk: usize,
 ) {
+    let chunk = chunk.max(1);
     let np = pairs.len();
     out.resize(np, PairOut::default());
     rolling.resize(if ROLL { np } else { 0 }, [0.0; 3]);
@@ -112,7 +97,7 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     if TANG {
         assert_eq!(pairs.history.len(), np, "tangential springs missing");
     }
-    let n_chunks = np.div_ceil(PAIR_CHUNK);
+    let n_chunks = np.div_ceil(chunk);
     let eta_const = law.eta.unwrap_or((0.0, 0.0));
     let (pos, vel, radius) = (&g.pos[..], &g.vel[..], &g.radius[..]);
     let (omega, inv_mass, inv_i) = (&g.omega[..], &g.inv_mass[..], &g.inv_inertia[..]);
@@ -126,10 +111,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             omega,
             radius,
         };
-        out.par_chunks_mut(PAIR_CHUNK)
-            .zip(pi.par_chunks(PAIR_CHUNK))
-            .zip(pj.par_chunks(PAIR_CHUNK))
-            .zip(hist.par_chunks_mut(PAIR_CHUNK))
+        out.par_chunks_mut(chunk)
+            .zip(pi.par_chunks(chunk))
+            .zip(pj.par_chunks(chunk))
+            .zip(hist.par_chunks_mut(chunk))
             .for_each(|(((o, pi), pj), h)| {
                 // SAFETY: the pair indices are < g.len() (checked above), the length of
                 // every column (ROT: the rotation columns exist).
@@ -182,15 +167,15 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             *rt = f.rolling_torque;
         }
     };
-    out.par_chunks_mut(PAIR_CHUNK)
-        .zip(pi.par_chunks(PAIR_CHUNK))
-        .zip(pj.par_chunks(PAIR_CHUNK))
+    out.par_chunks_mut(chunk)
+        .zip(pi.par_chunks(chunk))
+        .zip(pj.par_chunks(chunk))
         .zip(chunks_or_empty(
             if TANG { hist } else { &mut [] },
-            PAIR_CHUNK,
+            chunk,
             n_chunks,
         ))
-        .zip(chunks_or_empty(rolling, PAIR_CHUNK, n_chunks))
+        .zip(chunks_or_empty(rolling, chunk, n_chunks))
         .for_each(|((((o, pi), pj), h), rt)| {
             // Stand-ins for the columns of effects that are off (never read).
             let (mut h_off, mut rt_off) = ([0.0; 3], [0.0; 3]);
@@ -266,14 +251,41 @@ pub struct GatherInput<'a> {
     pub kick: Kick,
 }
 
-/// Gather: total force (and torque) on every grain, then (`KICK`) the half kick; returns
-/// wall statistics. `wall_hist[i]` holds grain i's floor and cylinder tangential springs
-/// (empty unless `HIST`).
+/// The next step's opened state: x, v (and ω) after its opening half kick and drift,
+/// which the gather computes when it kicks (`KICK`), fused into the same pass over the
+/// grains instead of a pass of its own at the start of the next step. `omega` is empty
+/// when rotation is off.
+#[derive(Debug, Default, Clone)]
+pub struct Opened {
+    pub pos: Vec<V3>,
+    pub vel: Vec<V3>,
+    pub omega: Vec<V3>,
+}
+
+impl Opened {
+    /// Buffers for `n` grains (`rotation`: with an ω column); allocates only when the size
+    /// changes.
+    pub fn fit(&mut self, n: usize, rotation: bool) {
+        self.pos.resize(n, [0.0; 3]);
+        self.vel.resize(n, [0.0; 3]);
+        self.omega.resize(if rotation { n } else { 0 }, [0.0; 3]);
+    }
+}
+
+/// Gather: total force (and torque) on every grain, then (`KICK`) the closing half kick
+/// and, into `next` (sized by [`Opened::fit`]), the next step's opening half kick and
+/// drift ([`open_chunk`]). Returns the wall statistics and (`KICK`) the next step's
+/// largest squared displacement since the pair list was built (else 0).
+/// `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty unless
+/// `HIST`); `chunk` grains per parallel work item (any length gives the same bits).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,
     wall_hist: &mut [[V3; 2]],
-) -> WallStats {
+    next: &mut Opened,
+    chunk: usize,
+) -> (WallStats, f64) {
+    let chunk = chunk.max(1);
     let n = g.len();
     let p = inp.pairs;
     assert_eq!(p.grains(), n, "pair list built for another grain set");
@@ -282,6 +294,11 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         !ROLL || inp.rolling.len() == p.len(),
         "rolling torques missing"
     );
+    let x_ref = p.x_ref();
+    if KICK {
+        assert!(next.pos.len() == n && next.vel.len() == n && x_ref.len() == n);
+        assert_eq!(next.omega.len(), if ROT { n } else { 0 });
+    }
     let Grains {
         pos,
         vel,
@@ -293,17 +310,35 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         torque,
         inv_inertia,
     } = g;
-    let n_chunks = n.div_ceil(GRAIN_CHUNK);
+    let n_chunks = n.div_ceil(chunk);
     let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
+    let (h, dt) = (inp.kick.half_dt, inp.dt);
+    // The next state's columns, absent (never touched) unless KICK.
+    let nx = chunks_or_empty(
+        if KICK { &mut next.pos[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
+    let nv = chunks_or_empty(
+        if KICK { &mut next.vel[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
+    let nw = chunks_or_empty(
+        if KICK { &mut next.omega[..] } else { &mut [] },
+        chunk,
+        n_chunks,
+    );
     force
-        .par_chunks_mut(GRAIN_CHUNK)
-        .zip(vel.par_chunks_mut(GRAIN_CHUNK))
-        .zip(chunks_or_empty(torque, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(omega, GRAIN_CHUNK, n_chunks))
-        .zip(chunks_or_empty(wall_hist, GRAIN_CHUNK, n_chunks))
+        .par_chunks_mut(chunk)
+        .zip(vel.par_chunks_mut(chunk))
+        .zip(chunks_or_empty(torque, chunk, n_chunks))
+        .zip(chunks_or_empty(omega, chunk, n_chunks))
+        .zip(chunks_or_empty(wall_hist, chunk, n_chunks))
+        .zip(nx.zip(nv).zip(nw))
         .enumerate()
-        .map(|(c, ((((f, v), t), w), wh))| {
-            let (lo, hi) = (c * GRAIN_CHUNK, c * GRAIN_CHUNK + f.len());
+        .map(|(c, (((((f, v), t), w), wh), ((xn, vn), wn)))| {
+            let (lo, hi) = (c * chunk, c * chunk + f.len());
             let cols = ChunkCols {
                 lo,
                 pos: &pos[lo..hi],
@@ -318,9 +353,27 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                     *wk *= fac;
                 }
             }
-            s
+            let mut d2 = 0.0;
+            if KICK {
+                // The state at the end of this step stays in `g` for the observers.
+                let e = Ended {
+                    x: cols.pos,
+                    v,
+                    w,
+                    f,
+                    t,
+                    im: cols.inv_mass,
+                    ii: cols.inv_i,
+                    x0: &x_ref[lo..hi],
+                };
+                d2 = open_chunk((h, dt), e, xn, vn, wn);
+            }
+            (s, d2)
         })
-        .reduce(WallStats::default, WallStats::merge)
+        .reduce(
+            || (WallStats::default(), 0.0),
+            |(a, da), (b, db)| (a.merge(b), da.max(db)),
+        )
 }
 
 /// The read-only columns of grains `lo..lo + pos.len()`.

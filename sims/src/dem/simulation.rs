@@ -1,6 +1,7 @@
 //! `DemSimulation`: a settled column plus the collapse wall, driven by the runner through
 //! [`Simulation`].
 
+use super::chunks::Chunks;
 use super::grains::Grains;
 use super::packing::{self, Packing, Porosity};
 use super::scene::{DemScene, G};
@@ -131,9 +132,15 @@ impl DemSimulation {
         self.solver.set_gravity(g);
     }
 
+    /// Fix the work split of the parallel passes (`None`: from the work and the thread
+    /// count). For tests and profiling: the bits are the same for any split.
+    pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
+        self.solver.chunks = chunks;
+    }
+
     /// Mutable access for tests and setups that prescribe initial velocities.
     pub fn velocities_mut(&mut self) -> &mut [[f64; 3]] {
-        &mut self.solver.grains.vel
+        &mut self.solver.grains_mut().vel
     }
 }
 
@@ -181,7 +188,7 @@ impl Simulation for DemSimulation {
     }
 
     fn view(&self) -> ParticleView<'_> {
-        let g = &self.solver.grains;
+        let g = self.solver.grains();
         let mut extra = Vec::new();
         if g.rotation() {
             extra.push(Field {

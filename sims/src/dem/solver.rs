@@ -10,15 +10,20 @@
 //! v ← v + ½dt F/m,  ω ← ω + ½dt T/I          (half kick)
 //! ω ← f ω                                      (rotational resistance, if on)
 //! ```
+//!
+//! The first two lines only depend on each grain's own state, so the gather that ends a
+//! step also makes them for the next one, into a second set of columns (the state at the
+//! end of the step stays readable): a step is then two parallel passes, not three.
 
+use super::chunks::Chunks;
 use super::contact::pair_law::PairLaw;
 use super::forces::{
-    chunks_or_empty, gather, pair_pass, ref_chunks_or_empty, GatherInput, Kick, Laws, PairOut,
-    WallStats, GRAIN_CHUNK,
+    chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, PairOut, WallStats,
 };
 use super::grains::Grains;
 use super::pairs::PairList;
 use super::vec3::{dot, norm2, sub, V3};
+use super::verlet::{open_chunk, Ended};
 use crate::sim::PhysicsError;
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::prelude::*;
@@ -36,7 +41,13 @@ pub struct EnergyLedger {
 
 #[derive(Debug)]
 pub struct Solver {
-    pub grains: Grains,
+    /// The state at the end of the last step (read with [`Self::grains`]; changed only
+    /// through [`Self::grains_mut`], which drops the opened next step).
+    grains: Grains,
+    /// The next step's opening half kick and drift, made by the last step's gather.
+    next: Opened,
+    /// `Some(largest squared displacement)` while `next` holds the opened next step.
+    next_d2: Option<f64>,
     pub pairs: PairList,
     out: Vec<PairOut>,
     /// Rolling torque on i per pair (empty unless the grain law rolls).
@@ -59,6 +70,9 @@ pub struct Solver {
     pub omega_factor: Option<f64>,
     pub ledger: Option<EnergyLedger>,
     hist: bool,
+    /// A fixed work split for the parallel passes (tests); `None`: from the work and the
+    /// thread count ([`Chunks::for_work`]). Never changes the bits.
+    pub chunks: Option<Chunks>,
 }
 
 impl Solver {
@@ -79,6 +93,8 @@ impl Solver {
         let n = grains.len();
         let mut s = Self {
             pairs: PairList::new(r_max, skin, hist),
+            next: Opened::default(),
+            next_d2: None,
             out: Vec::new(),
             rolling: Vec::new(),
             pair_law: PairLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
@@ -98,6 +114,7 @@ impl Solver {
             omega_factor,
             ledger: None,
             hist,
+            chunks: None,
             grains,
         };
         s.pairs.rebuild(&s.grains.pos);
@@ -111,6 +128,18 @@ impl Solver {
             });
         }
         s
+    }
+
+    /// The grains at the end of the last step.
+    pub fn grains(&self) -> &Grains {
+        &self.grains
+    }
+
+    /// The grains, to change them between steps: the next step then starts with its own
+    /// opening pass instead of the one the last step's gather made.
+    pub fn grains_mut(&mut self) -> &mut Grains {
+        self.next_d2 = None;
+        &mut self.grains
     }
 
     /// Replace gravity and re-evaluate the forces of the current state (restarts the ledger).
@@ -127,9 +156,21 @@ impl Solver {
         }
     }
 
+    /// The work split of the parallel passes now (the pair count changes at rebuilds).
+    fn split(&self) -> Chunks {
+        self.chunks.unwrap_or_else(|| {
+            Chunks::for_work(
+                self.pairs.len(),
+                self.grains.len(),
+                rayon::current_num_threads(),
+            )
+        })
+    }
+
     /// Forces and torques of the current state; with `KICK` also the closing half kick
     /// (and ω ← f ω) of a step, in the same pass over the grains.
     fn compute_forces<const KICK: bool>(&mut self) {
+        let split = self.split();
         let rot = self.grains.rotation();
         let law = self.pair_law;
         let (tang, roll, eta) = (law.tangential, law.rolling, law.eta.is_some());
@@ -145,7 +186,7 @@ impl Solver {
             ($($rot:literal $tang:literal $roll:literal $eta:literal),*) => {
                 match (rot, tang, roll, eta) {
                     $(($rot, $tang, $roll, $eta) => {
-                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt)
+                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt, split.pairs)
                     })*
                     _ => unreachable!("a torque-free grain set with a torque-giving law"),
                 }
@@ -172,73 +213,84 @@ impl Solver {
                 omega_factor: self.omega_factor,
             },
         };
-        let (g, wh) = (&mut self.grains, &mut self.wall_hist[..]);
+        if KICK {
+            self.next.fit(self.grains.len(), rot);
+        }
+        let (g, wh, next) = (&mut self.grains, &mut self.wall_hist[..], &mut self.next);
         macro_rules! gather {
             ($($rot:literal $hist:literal $roll:literal),*) => {
                 match (rot, self.hist, roll) {
-                    $(($rot, $hist, $roll) => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh),)*
+                    $(($rot, $hist, $roll) => {
+                        gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next, split.grains)
+                    })*
                     _ => unreachable!("rolling without rotation columns"),
                 }
             };
         }
-        self.stats = gather!(
+        let (stats, d2) = gather!(
             false false false, false true false, true false false,
             true true false, true false true, true true true
         );
+        self.stats = stats;
+        self.next_d2 = KICK.then_some(d2);
         self.escapes_total += self.stats.escapes;
     }
 
-    /// Opening half kick and drift in one pass: v ← v + ½dt F/m, ω ← ω + ½dt T/I,
-    /// x ← x + dt v. Returns the largest squared displacement since the last pair-list
-    /// build (infinite if a position is not finite); a maximum is exact in any order.
-    fn kick_drift(&mut self) -> f64 {
-        let (h, dt) = (0.5 * self.dt, self.dt);
-        let g = &mut self.grains;
+    /// The opening half kick and drift in a pass of its own, into `next` (for the first
+    /// step, and after the grains were changed between steps). A pair list of another grain
+    /// count (never built so: the grain set is fixed) reports an infinite displacement,
+    /// which fails the step, as a non-finite position does.
+    fn open_next(&mut self) {
+        let hd = (0.5 * self.dt, self.dt);
+        let ch = self.split().grains;
+        let g = &self.grains;
+        self.next.fit(g.len(), g.rotation());
         let x_ref = self.pairs.x_ref();
         if x_ref.len() != g.len() {
-            return f64::INFINITY;
+            self.next.pos.copy_from_slice(&g.pos);
+            self.next.vel.copy_from_slice(&g.vel);
+            self.next.omega.copy_from_slice(&g.omega);
+            self.next_d2 = Some(f64::INFINITY);
+            return;
         }
-        let n_chunks = g.len().div_ceil(GRAIN_CHUNK);
-        g.pos
-            .par_chunks_mut(GRAIN_CHUNK)
-            .zip(g.vel.par_chunks_mut(GRAIN_CHUNK))
-            .zip(g.force.par_chunks(GRAIN_CHUNK))
-            .zip(g.inv_mass.par_chunks(GRAIN_CHUNK))
-            .zip(x_ref.par_chunks(GRAIN_CHUNK))
-            .zip(chunks_or_empty(&mut g.omega, GRAIN_CHUNK, n_chunks))
-            .zip(ref_chunks_or_empty(&g.torque, GRAIN_CHUNK, n_chunks))
-            .zip(ref_chunks_or_empty(&g.inv_inertia, GRAIN_CHUNK, n_chunks))
-            .map(|(((((((x, v), f), im), x0), w), t), ii)| {
-                // Index loops over columns of equal length (checked once): the bounds
-                // checks drop out, and the zipped iterators cost more than the arithmetic.
-                let (len, nw) = (x.len(), w.len());
-                assert!(v.len() == len && f.len() == len && im.len() == len && x0.len() == len);
-                // Empty unless rotation is on.
-                assert!(t.len() == nw && ii.len() == nw);
-                for k in 0..nw {
-                    for c in 0..3 {
-                        w[k][c] += h * t[k][c] * ii[k];
-                    }
-                }
-                let mut d2_max = 0.0f64;
-                for k in 0..len {
-                    for c in 0..3 {
-                        v[k][c] += h * f[k][c] * im[k];
-                        x[k][c] += dt * v[k][c];
-                    }
-                    let (p, q) = (x[k], x0[k]);
-                    let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
-                    // NaN must not hide behind max(): report it as infinite.
-                    d2_max = d2_max.max(if d2.is_nan() { f64::INFINITY } else { d2 });
-                }
-                d2_max
+        let n_chunks = g.len().div_ceil(ch);
+        let Opened { pos, vel, omega } = &mut self.next;
+        let d2 = pos
+            .par_chunks_mut(ch)
+            .zip(vel.par_chunks_mut(ch))
+            .zip(chunks_or_empty(omega, ch, n_chunks))
+            .enumerate()
+            .map(|(c, ((xn, vn), wn))| {
+                let (lo, hi) = (c * ch, c * ch + xn.len());
+                let e = Ended {
+                    x: &g.pos[lo..hi],
+                    v: &g.vel[lo..hi],
+                    w: part(&g.omega, lo, hi),
+                    f: &g.force[lo..hi],
+                    t: part(&g.torque, lo, hi),
+                    im: &g.inv_mass[lo..hi],
+                    ii: part(&g.inv_inertia, lo, hi),
+                    x0: &x_ref[lo..hi],
+                };
+                open_chunk(hd, e, xn, vn, wn)
             })
-            .reduce(|| 0.0, f64::max)
+            .reduce(|| 0.0, f64::max);
+        self.next_d2 = Some(d2);
     }
 
-    /// One velocity-Verlet step (three passes over the grains and pairs).
+    /// One velocity-Verlet step: two passes (pairs; gather with both half kicks), the
+    /// opening half kick and drift having been made by the last step's gather (else by a
+    /// pass of its own).
     pub fn step(&mut self) -> Result<(), PhysicsError> {
-        let d2 = self.kick_drift();
+        if self.next_d2.is_none() {
+            self.open_next();
+        }
+        // Start from the opened state: swap the columns, no copy.
+        let d2 = self.next_d2.take().unwrap_or(f64::INFINITY);
+        let (g, o) = (&mut self.grains, &mut self.next);
+        std::mem::swap(&mut g.pos, &mut o.pos);
+        std::mem::swap(&mut g.vel, &mut o.vel);
+        std::mem::swap(&mut g.omega, &mut o.omega);
         if !d2.is_finite() {
             return Err(self.non_finite());
         }
@@ -346,6 +398,15 @@ impl Solver {
             + self.kinetic_rot_j().unwrap_or(0.0)
             + self.potential_j()
             + self.elastic_j()
+    }
+}
+
+/// `col[lo..hi]`, or empty for an absent (empty) column.
+fn part<T>(col: &[T], lo: usize, hi: usize) -> &[T] {
+    if col.is_empty() {
+        &[]
+    } else {
+        &col[lo..hi]
     }
 }
 
