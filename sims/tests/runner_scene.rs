@@ -15,7 +15,16 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn err(text: &str, sets: &[&str]) -> (String, SceneErrorKind, PathBuf) {
-    let dir = temp_dir(&format!("scene-{:x}", text.len() * 131 + sets.len()));
+    // One directory per distinct (text, sets): tests run in parallel, and two texts of the
+    // same length (the key used before) raced on one file.
+    let mut key = 0xcbf2_9ce4_8422_2325u64;
+    for b in text
+        .bytes()
+        .chain(sets.iter().flat_map(|s| s.bytes().chain([0])))
+    {
+        key = (key ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+    }
+    let dir = temp_dir(&format!("scene-{key:016x}"));
     let p = write(&dir, "toy.toml", text);
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let e = load_file::<ToyScene>(&p, &sets).unwrap_err();
