@@ -79,6 +79,22 @@ fn bench_column_bits(
     (bits, sim.neighbour_builds())
 }
 
+/// [`bench_column_bits`] of the bench scene over 150 steps on a pool of `threads` threads.
+fn bench_column_bits_on(
+    path: &std::path::Path,
+    threads: usize,
+    chunks: Option<Chunks>,
+) -> Vec<u64> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| {
+            let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
+            bench_column_bits(&s, path, 150, chunks).0
+        })
+}
+
 /// The settled column (10,044 grains, ~31,600 pairs: one chunk per pass on 1 thread, 16
 /// on 2 and about 32 on 4, so the chunked passes really split) gives the same bits on 1, 2
 /// and 4 threads.
@@ -88,16 +104,7 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
         eprintln!("skipped: LAMMPS data file not found");
         return;
     };
-    let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
-                bench_column_bits(&s, &path, 150, None).0
-            })
-    };
+    let run = |threads: usize| bench_column_bits_on(&path, threads, None);
     let one = run(1);
     assert!(one.iter().any(|&b| f64::from_bits(b) != 0.0 && b != one[0]));
     assert!(one == run(2), "2 threads differ from 1");
@@ -114,16 +121,7 @@ fn bench_column_bits_do_not_depend_on_the_chunk_size() {
         eprintln!("skipped: LAMMPS data file not found");
         return;
     };
-    let run = |chunks: Chunks| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
-            .build()
-            .unwrap()
-            .install(|| {
-                let s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
-                bench_column_bits(&s, &path, 150, Some(chunks)).0
-            })
-    };
+    let run = |chunks: Chunks| bench_column_bits_on(&path, 2, Some(chunks));
     let whole = run(Chunks::fixed(usize::MAX));
     assert!(whole
         .iter()
