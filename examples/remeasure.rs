@@ -1,16 +1,16 @@
-//! Re-measure finished SPH runs with the current deposit rules ([`talus::remeasure`]).
+//! Re-measure finished runs (SPH or DEM) with the current deposit rules ([`talus::remeasure`]).
 //!
-//! `cargo run --release --example remeasure_sph -- RUN_DIR...` prints one JSON line per run
+//! `cargo run --release --example remeasure -- RUN_DIR...` prints one JSON line per run
 //! with h_f/r_i, (r_f − r_i)/r_i, α_r, the surface it was fitted to and the window.
 
 use std::path::Path;
 
-use talus::remeasure::remeasure_sph;
+use talus::remeasure::remeasure;
 
 fn main() {
     let mut failed = false;
     for dir in std::env::args().skip(1) {
-        match remeasure_sph(Path::new(&dir)) {
+        match remeasure(Path::new(&dir)) {
             Ok((d, r_i)) => println!(
                 "{{\"run\":{:?},\"final_height_ratio\":{},\"runout_ratio\":{},\"repose_angle_deg\":{},\"repose_surface\":\"{}\",\"repose_window_m\":[{},{}],\"fit_samples\":{}}}",
                 dir,

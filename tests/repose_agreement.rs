@@ -31,12 +31,12 @@ fn run_and_report_fit_the_same_repose_angle() {
         .map(|k| profile.r_centre(k) / r_i)
         .collect();
     let h: Vec<f64> = profile.h_m.iter().map(|v| v / r_i).collect();
-    assert_agree(&r, &h, &run, r_i, "cone");
+    assert_agree(&r, &h, &run, r_i, "cone", 25.0);
 }
 
 /// The report's fit over (r, h) [r_i] in the run's window uses the run's bins, gives its
-/// angle within 0.05°, and both are the lattice's 25° within 1.5°.
-fn assert_agree(r: &[f64], h: &[f64], run: &Deposit, r_i: f64, what: &str) {
+/// angle within 0.05°, and both are the lattice's `alpha` within 1.5°.
+fn assert_agree(r: &[f64], h: &[f64], run: &Deposit, r_i: f64, what: &str, alpha: f64) {
     let window = (run.window.0 / r_i, run.window.1 / r_i);
     let report = fit_repose_in(r, h, Some(window), what).unwrap();
     assert_eq!(report.points, run.fit_bins);
@@ -47,7 +47,7 @@ fn assert_agree(r: &[f64], h: &[f64], run: &Deposit, r_i: f64, what: &str) {
         run.repose_angle_deg
     );
     assert!(
-        (run.repose_angle_deg - 25.0).abs() < 1.5,
+        (run.repose_angle_deg - alpha).abs() < 1.5,
         "{}",
         run.repose_angle_deg
     );
@@ -70,10 +70,58 @@ fn run_and_report_fit_the_same_volume_surface() {
     let s = volume_surface(&view).unwrap();
     let r: Vec<f64> = s.r_m.iter().map(|v| v / r_i).collect();
     let h: Vec<f64> = s.h_m.iter().map(|v| v / r_i).collect();
-    assert_agree(&r, &h, &run, r_i, "coarse cone");
+    assert_agree(&r, &h, &run, r_i, "coarse cone", 25.0);
 }
 
-/// `talus::remeasure::remeasure_sph` reads a run's last frame and scene and, with the rules
+/// The same for a DEM deposit, whose α_r is fitted to the half-bulk solid-fraction surface
+/// (written to `surface.csv` as for SPH): spheres of d = 5 mm on a face-centred cubic
+/// lattice cut to a six-diameter truncated cone at 30°.
+#[test]
+fn run_and_report_fit_the_same_solid_fraction_surface() {
+    use talus_sims::observables::{repose_surface, ReposeSurface};
+    let (d, r_i) = (0.005, 0.05);
+    let t = 30f64.to_radians().tan();
+    let (h, r_toe) = (6.0 * d, 0.03 + 6.0 * d / t);
+    let a = d * 2f64.sqrt();
+    let mut position = Vec::new();
+    let n = (r_toe / a).ceil() as i64 + 2;
+    for k in 0..(h / a).ceil() as i64 + 2 {
+        for j in -n..n {
+            for i in -n..n {
+                for b in [
+                    [0.0, 0.0, 0.0],
+                    [0.5, 0.5, 0.0],
+                    [0.5, 0.0, 0.5],
+                    [0.0, 0.5, 0.5],
+                ] {
+                    let x = (i as f64 + b[0] + 0.3) * a;
+                    let y = (j as f64 + b[1] + 0.1) * a;
+                    let z = (k as f64 + b[2]) * a + 0.5 * d;
+                    if z + 0.5 * d <= h.min((r_toe - x.hypot(y)) * t) + 1e-12 {
+                        position.push([x, y, z]);
+                    }
+                }
+            }
+        }
+    }
+    let mut p = talus_sims::observables::synthetic::Particles::sph(d, position);
+    p.radius = Some(vec![0.5 * d; p.position.len()]);
+    let view = p.view();
+    let profile = deposit_profile(&view, r_i, d);
+    let run = Deposit::from_view(&view, &profile).unwrap();
+    assert_eq!(run.repose_surface, ReposeSurface::SolidFraction);
+    assert!(
+        (run.repose_angle_deg - 30.0).abs() < 1.5,
+        "{}",
+        run.repose_angle_deg
+    );
+    let (s, _) = repose_surface(&view, &profile).unwrap();
+    let r: Vec<f64> = s.r_m.iter().map(|v| v / r_i).collect();
+    let h: Vec<f64> = s.h_m.iter().map(|v| v / r_i).collect();
+    assert_agree(&r, &h, &run, r_i, "FCC cone", 30.0);
+}
+
+/// `talus::remeasure::remeasure` reads a run's last frame and scene and, with the rules
 /// unchanged since the run, gives the summary's h_f, r_f and α_r within 1e-9 relative (the
 /// frame's positions are printed with round-trip digits).
 #[test]
@@ -95,7 +143,7 @@ fn remeasuring_a_run_gives_its_summary() {
     );
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let (d, _) = talus::remeasure::remeasure_sph(&dir).unwrap();
+    let (d, _) = talus::remeasure::remeasure(&dir).unwrap();
     let close = |a: f64, key: &str| {
         let b = s[key].as_f64().unwrap();
         assert!(

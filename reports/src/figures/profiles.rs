@@ -127,7 +127,7 @@ pub fn repose_profiles(
     Ok(Figure::drawn(
         id,
         title,
-        "Red: robust least-squares line of the free surface over the window (orange ends): bins outward of the crest with 0.15 h_max ≤ h ≤ 0.85 h_max; 95 % interval in brackets. Where a run wrote surface.csv (SPH), the line goes through its volume-equivalent surface (thin line), else through the particle tops (dots).",
+        "Red: robust least-squares line of the free surface over the window (orange ends): bins outward of the crest with 0.15 h_max ≤ h ≤ 0.85 h_max; 95 % interval in brackets. Where a run wrote surface.csv, the line goes through that surface (thin line: SPH volume-equivalent height, DEM half-bulk solid fraction), else through the particle tops (dots).",
         render_panels(id, &panels, 3, (520, 400))?,
     ))
 }

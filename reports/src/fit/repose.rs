@@ -12,9 +12,10 @@
 //! instead ([`fit_repose_in`]), and at least 3 are required: the report and the run then fit
 //! the same surface.
 //!
-//! An SPH run fits its volume-equivalent surface (`surface.csv`,
-//! `talus_sims::observables::volume_surface`) instead of the particle tops; the report then
-//! fits that file over the same window.
+//! A run that wrote `surface.csv` (SPH: the volume-equivalent surface,
+//! `talus_sims::observables::volume_surface`; DEM: the half-bulk solid-fraction surface,
+//! `talus_sims::observables::solid_fraction_surface`) fitted α_r to it instead of the particle
+//! tops; the report then fits that file over the same window.
 //!
 //! **Robust line.** h = c + b r minimises the Huber loss Σ ρ_δ(h_i − c − b r_i) with
 //! δ = 1.345 σ̂ (95 % efficiency for Gaussian noise; Huber 1981), σ̂ = 1.4826 MAD of the ordinary
@@ -100,7 +101,7 @@ pub fn fit_repose(r: &[f64], h: &[f64], what: &str) -> Result<ReposeFit, ReportE
 }
 
 /// The repose line of a loaded run: through the surface its own measurement used (the
-/// volume-equivalent `surface.csv` of an SPH run, else `profile.csv`), over the bins of
+/// `surface.csv` the run wrote, else `profile.csv`), over the bins of
 /// that measurement when its summary names them (metres → r/r_i), else by the window rule.
 pub fn fit_run_repose(run: &crate::records::Run) -> Result<ReposeFit, ReportError> {
     let s = &run.summary;

@@ -20,8 +20,8 @@ pub struct Run {
     pub name: String,
     pub summary: Summary,
     pub profile: Profile,
-    /// `surface.csv`, the volume-equivalent surface an SPH run fits α_r to (None when the
-    /// run did not write one: DEM, or runs of older talus versions).
+    /// `surface.csv`, the surface the run fitted α_r to (None when the run did not write
+    /// one: a "tops" fit, or runs of older talus versions).
     pub surface: Option<Profile>,
     pub history: History,
     pub frames: Vec<FrameRef>,

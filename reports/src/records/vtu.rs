@@ -25,6 +25,8 @@ pub struct Frame {
     pub layer_v: Vec<i32>,
     /// SPH only: accumulated equivalent plastic strain ε_peq.
     pub plastic_strain: Option<Vec<f64>>,
+    /// DEM only: grain radius [m].
+    pub radius: Option<Vec<f64>>,
 }
 
 /// Value of attribute `name` in the tag text `tag` (`name="value"`).
@@ -156,10 +158,14 @@ pub fn read_frame(path: &Path) -> Result<Frame, ReportError> {
                     frame.layer_v = v;
                 }
             }
-            "plastic_strain" => {
+            "plastic_strain" | "radius" => {
                 let v: Vec<f64> = numbers(body, path, name)?;
                 expect(1, v.len())?;
-                frame.plastic_strain = Some(v);
+                if name == "radius" {
+                    frame.radius = Some(v);
+                } else {
+                    frame.plastic_strain = Some(v);
+                }
             }
             _ => {}
         }

@@ -1,6 +1,7 @@
 //! Final height h_f, runout r_f and repose angle α_r of a deposit (paper §3.3, Figs. 11–14).
 
-use super::volume_surface::{volume_repose, volume_surface};
+use super::solid_fraction_surface::solid_fraction_surface;
+use super::volume_surface::{volume_repose, volume_surface, VolumeSurface};
 use super::Profile;
 use crate::sim::ParticleView;
 
@@ -41,10 +42,13 @@ pub struct Deposit {
 /// Which surface the repose line goes through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ReposeSurface {
-    /// The highest particle top per bin of the [`Profile`] (DEM grains).
+    /// The highest particle top per bin of the [`Profile`] (a fallback: deposits too thin
+    /// for the others).
     Tops,
     /// The volume-equivalent height of [`volume_surface`] (SPH particles).
     Volume,
+    /// The half-bulk solid-fraction surface of [`solid_fraction_surface`] (DEM grains).
+    SolidFraction,
 }
 
 impl ReposeSurface {
@@ -52,6 +56,7 @@ impl ReposeSurface {
         match self {
             ReposeSurface::Tops => "tops",
             ReposeSurface::Volume => "volume",
+            ReposeSurface::SolidFraction => "solid_fraction",
         }
     }
 }
@@ -68,13 +73,28 @@ pub enum DepositError {
     TooFewSurfaceBins { found: usize, lo: f64, hi: f64 },
 }
 
+/// The surface α_r is fitted to for `view` (whose tops are `profile`): the volume-equivalent
+/// height ([`volume_surface`]) of SPH particles, which tile the deposit; the half-bulk
+/// solid-fraction surface ([`solid_fraction_surface`]) of DEM grains, at the profile's h_f;
+/// `None` (the tops of `profile` then) where neither can be measured.
+pub fn repose_surface(
+    view: &ParticleView<'_>,
+    profile: &Profile,
+) -> Option<(VolumeSurface, ReposeSurface)> {
+    if view.radius.is_some() {
+        solid_fraction_surface(view, centre_height(profile))
+            .map(|s| (s, ReposeSurface::SolidFraction))
+    } else {
+        volume_surface(view).map(|s| (s, ReposeSurface::Volume))
+    }
+}
+
 impl Deposit {
-    /// Measure h_f and r_f on `profile` (the rules of [`Deposit::from_profile`]) and α_r on
-    /// the surface that suits the view: the volume-equivalent height
-    /// ([`volume_surface`], [`volume_repose`]) for SPH particles, which tile the deposit,
-    /// the particle tops of `profile` for DEM grains.
+    /// Measure h_f and r_f on `profile` (the rules of [`Deposit::from_profile`]) and α_r
+    /// ([`volume_repose`]) on the surface of [`repose_surface`] (the tops of `profile` where
+    /// there is none).
     pub fn from_view(view: &ParticleView<'_>, profile: &Profile) -> Result<Deposit, DepositError> {
-        let Some(surface) = volume_surface(view) else {
+        let Some((surface, kind)) = repose_surface(view, profile) else {
             return Deposit::from_profile(profile);
         };
         // h_f and r_f do not need the tops' repose fit.
@@ -94,7 +114,7 @@ impl Deposit {
             repose_fit_residual_m: fit.residual_m,
             window: fit.window,
             fit_bins: fit.samples,
-            repose_surface: ReposeSurface::Volume,
+            repose_surface: kind,
         })
     }
 

@@ -5,6 +5,8 @@
 //! - [`deposit`]: h_f, r_f and the repose angle α_r read from that surface ([`Deposit`]);
 //! - [`volume_surface`]: the volume-equivalent height of an SPH deposit, which α_r is fitted
 //!   to for SPH;
+//! - [`solid_fraction_surface`]: the half-bulk solid-fraction surface of a DEM deposit, which
+//!   α_r is fitted to for DEM;
 //! - [`energy`]: ΔE/E_Pi and Lube's runout length d/V_i^(1/3) (§3.3, §3.5);
 //! - [`nondeformed`]: the radius r_n of the undisturbed centre (§3.2, Fig. 10);
 //! - [`probes`]: heights at the centre and at the moving wall for history.csv (Fig. 17).
@@ -17,12 +19,13 @@ pub mod energy;
 pub mod nondeformed;
 pub mod probes;
 pub mod profile;
+pub mod solid_fraction_surface;
 pub mod volume_surface;
 
 #[cfg(any(test, feature = "test-support"))]
 pub mod synthetic;
 
-pub use deposit::{Deposit, DepositError, ReposeSurface};
+pub use deposit::{repose_surface, Deposit, DepositError, ReposeSurface};
 pub use energy::{d_over_cbrt_v, dissipated_energy_ratio};
 pub use nondeformed::{nondeformed_radius, NondeformedRadius, PAPER_STRAIN_THRESHOLDS};
 pub use probes::{h_center, h_wall};

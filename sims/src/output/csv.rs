@@ -68,8 +68,8 @@ pub fn profile_csv(p: &Profile) -> String {
     s
 }
 
-/// `surface.csv`: the volume-equivalent surface h_V(r) of an SPH deposit, the samples its
-/// repose angle is fitted to (`r_m,h_m,r_over_r_i,h_over_r_i`, like `profile.csv`).
+/// `surface.csv`: the surface a deposit's repose angle is fitted to (the volume-equivalent
+/// height of SPH particles, the half-bulk solid-fraction surface of DEM grains) (`r_m,h_m,r_over_r_i,h_over_r_i`, like `profile.csv`).
 pub fn surface_csv(s: &VolumeSurface, r_i_m: f64) -> String {
     let mut out = String::from("r_m,h_m,r_over_r_i,h_over_r_i\n");
     for (&r, &h) in s.r_m.iter().zip(&s.h_m) {

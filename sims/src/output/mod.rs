@@ -87,7 +87,7 @@ impl RunDir {
         self.write("profile.csv", csv::profile_csv(profile).as_bytes())
     }
 
-    /// Write `surface.csv`, the volume-equivalent surface of an SPH deposit.
+    /// Write `surface.csv`, the surface the repose angle is fitted to.
     pub fn write_surface(&self, surface: &VolumeSurface, r_i_m: f64) -> Result<(), OutputError> {
         self.write("surface.csv", csv::surface_csv(surface, r_i_m).as_bytes())
     }

@@ -40,8 +40,9 @@ pub struct Summary {
     /// RMS misfit of the repose line [m] and its radial window [m].
     pub repose_fit_residual_m: f64,
     pub repose_window_m: (f64, f64),
-    /// The surface the repose line went through: "volume" (SPH, `surface.csv`) or "tops"
-    /// (DEM, `profile.csv`).
+    /// The surface the repose line went through: "volume" (SPH, `surface.csv`),
+    /// "solid_fraction" (DEM, `surface.csv`) or "tops" (`profile.csv`: a deposit too thin
+    /// for the others).
     pub repose_surface: String,
     /// E_Pi and E_Pf [J] behind the dissipated-energy ratio.
     pub initial_potential_j: f64,

@@ -14,7 +14,7 @@ use super::progress::Reporter;
 use super::stop::{StopReason, StopRule};
 use crate::observables::{
     d_over_cbrt_v, deposit_profile, dissipated_energy_ratio, h_center, h_wall, nondeformed_radius,
-    volume_surface::volume_surface, Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
+    repose_surface, Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
 };
 use crate::output::checkpoint::{
     fnv1a64, list_checkpoints, CheckpointError, CheckpointReader, CheckpointWriter,
@@ -600,7 +600,7 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let profile = deposit_profile(&view, r_i, view.spacing_m);
         self.dir.write_profile(&profile)?;
         self.dir.write_history(&self.rows)?;
-        if let Some(surface) = volume_surface(&view) {
+        if let Some((surface, _)) = repose_surface(&view, &profile) {
             self.dir.write_surface(&surface, r_i)?;
         }
         let deposit = Deposit::from_view(&view, &profile)?;
