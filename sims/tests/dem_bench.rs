@@ -95,9 +95,8 @@ fn bench_column_bits_on(
         })
 }
 
-/// The settled column (10,044 grains, ~31,600 pairs: one chunk per pass on 1 thread, 16
-/// on 2 and about 32 on 4, so the chunked passes really split) gives the same bits on 1, 2
-/// and 4 threads.
+/// The settled column (10,044 grains, ~31,600 pairs: one part per thread, so the force
+/// passes really scatter across parts) gives the same bits on 1, 2 and 4 threads.
 #[test]
 fn bench_column_bitwise_identical_for_1_2_4_threads() {
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {
@@ -111,24 +110,27 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
     assert!(one == run(4), "4 threads differ from 1");
 }
 
-/// Per-pair and per-grain results do not depend on where the parallel passes cut their
-/// work: on 2 threads, 77-item chunks (not a multiple of the 8-lane vectors or of the
-/// 128-pair screening blocks, so batches are cut mid-block: 131 grain and ~410 pair
-/// chunks) give the bits of one chunk per pass.
+/// The sums do not depend on where the parallel passes cut their work: on 2 threads, 3
+/// and 5 parts in the force passes (not one per thread; more cross pairs) and 77-grain
+/// items in the opening pass give the bits of one part.
 #[test]
-fn bench_column_bits_do_not_depend_on_the_chunk_size() {
+fn bench_column_bits_do_not_depend_on_the_part_count() {
     let Some(path) = talus_sims::dem::bench::bench_data_path() else {
         eprintln!("skipped: LAMMPS data file not found");
         return;
     };
     let run = |chunks: Chunks| bench_column_bits_on(&path, 2, Some(chunks));
-    let whole = run(Chunks::fixed(usize::MAX));
+    let whole = run(Chunks::fixed(usize::MAX).with_parts(1));
     assert!(whole
         .iter()
         .any(|&b| f64::from_bits(b) != 0.0 && b != whole[0]));
     assert!(
-        whole == run(Chunks::fixed(77)),
-        "77-item chunks differ from one chunk"
+        whole == run(Chunks::fixed(77).with_parts(3)),
+        "3 parts differ from one"
+    );
+    assert!(
+        whole == run(Chunks::fixed(77).with_parts(5)),
+        "5 parts differ from one"
     );
 }
 

@@ -4,7 +4,7 @@
 //! `solver` field. Saved: step, time, escapes, grain positions, velocities, forces, angular
 //! velocities and torques (the forces of the current state start the next step's half
 //! kick, and recomputing them would advance the tangential springs twice), the positions
-//! the pair list was last built at, the per-pair and per-wall tangential springs, the wall
+//! the pair list was last built at, the per-pair (in (i, j) order) and per-wall tangential springs, the wall
 //! statistics, gravity and the energy ledger. The pair list is rebuilt from its reference
 //! positions (a pure function of them: the same pairs in the same order), then its springs
 //! are overwritten with the saved ones.
@@ -44,7 +44,8 @@ impl Checkpoint for DemSimulation {
         w.array(s.pairs.x_ref());
         w.value(s.pairs.builds);
         w.value(s.pairs.len() as u64);
-        w.array(&s.pairs.history);
+        // In (i, j) order: a resume may cut the grains into another number of parts.
+        w.array(&s.pairs.springs_in_order());
         w.array(&s.wall_hist);
         w.value(s.stats.cylinder_contacts);
         w.value(s.stats.escapes);
@@ -98,7 +99,14 @@ impl Checkpoint for DemSimulation {
         if s.pairs.len() != pairs {
             return Err(mismatch("DEM pairs rebuilt", pairs, s.pairs.len()));
         }
-        r.array_exact("DEM pair springs", &mut s.pairs.history)?;
+        let springs: Vec<[f64; 3]> = r.array()?;
+        if !s.pairs.set_springs_in_order(&springs) {
+            return Err(mismatch(
+                "DEM pair springs count",
+                s.pairs.history.len(),
+                springs.len(),
+            ));
+        }
         r.array_exact("DEM wall springs", &mut s.wall_hist)?;
         s.stats.cylinder_contacts = r.value()?;
         s.stats.escapes = r.value()?;

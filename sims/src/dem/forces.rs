@@ -1,8 +1,12 @@
-//! Contact forces: one parallel pass over the pair list (each pair's force written to its
-//! own slot, its tangential spring updated in place), then one parallel gather per grain
-//! (its pair slots in a fixed order, plus floor, cylinder and gravity), which also applies
-//! the closing half kick of the step. No float reduction depends on scheduling, so results
-//! are bitwise identical for any thread count.
+//! Contact forces, scattered: the grains are cut into contiguous parts
+//! ([`super::parts`]); in a first parallel pass each part computes the pairs (i, j) whose
+//! j it owns, in (i, j) order, and adds each pair's force straight into the force and
+//! torque columns of j and (when it owns i too) of i; a pair whose i is in a lower part
+//! leaves its force on i in a small cross buffer. A second parallel pass per part adds
+//! its buffered cross results (the tails of its grains' rows), the walls and the closing
+//! half kick. Every grain thus sums, in this order: m g, −F over its pairs (i, g) by
+//! ascending i, +F over its pairs (g, j) by ascending j, floor, cylinder, whatever the
+//! number of parts or threads: the bits do not depend on them.
 //!
 //! Const generics choose, once per step, what the loops do: `ROT` (some contact can exert
 //! a torque), `HIST` (tangential springs on), `TANG` / `ROLL` (the grain law has springs /
@@ -12,17 +16,18 @@
 use super::contact::pair_law::PairLaw;
 use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
 use super::grains::Grains;
-use super::pair_batch::{pair_chunk, Columns, Isa};
+use super::pair_batch::{pair_chunk, Columns, Isa, Sink};
 use super::pairs::PairList;
+use super::parts::Disjoint;
 use super::vec3::{add, cross, dot, scale, sub, V3};
 use super::verlet::{open_chunk, Ended};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
 
-/// Per-pair result: the force on i and n × F_t, from which the gather forms the torques
-/// R_i (n × F_t) on i and R_j (n × F_t) on j (the same product, so the same bits, as
-/// [`tangential_torque`]). Zero for pairs not in contact.
+/// A cross pair's result for its i: the force on i and n × F_t, from which the second pass
+/// forms the torque R_i (n × F_t) on i (the product the first pass forms for j, the same
+/// bits as [`tangential_torque`]). Zero for pairs not in contact.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PairOut {
     pub force: V3,
@@ -71,22 +76,21 @@ pub fn chunks_or_empty<T: Send>(
     }
 }
 
-/// Grain–grain pass: `out[k]` (and `rolling[k]`, the rolling torque on i, when `ROLL`) for
-/// every listed pair k; `history[k]` is pair k's tangential spring (read when `TANG`);
-/// `chunk` pairs per parallel work item (any length gives the same bits).
+/// Grain–grain pass (the first pass): every grain's force column set to m g (and its
+/// torque to 0), then every listed pair's force and torque added in, part by part
+/// (`cross[s]`, `cross_roll[s]`, the rolling torque on i when `ROLL`, for the cross pairs
+/// of the list's cross buffer); `history[k]` is pair k's tangential spring (read and
+/// updated when `TANG`).
+#[allow(clippy::too_many_arguments)]
 pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
-    g: &Grains,
+    g: &mut Grains,
     pairs: &mut PairList,
-    out: &mut Vec<PairOut>,
-    rolling: &mut Vec<V3>,
+    cross_out: &mut Vec<PairOut>,
+    cross_roll: &mut Vec<V3>,
     law: &PairLaw,
     dt: f64,
-    chunk: usize,
+    gravity: V3,
 ) {
-    let chunk = chunk.max(1);
-    let np = pairs.len();
-    out.resize(np, PairOut::default());
-    rolling.resize(if ROLL { np } else { 0 }, [0.0; 3]);
     // The pair list's indices are all < its grain count (built so); with this check every
     // unchecked column read below is in bounds.
     assert_eq!(
@@ -94,35 +98,34 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         g.len(),
         "pair list built for another grain set"
     );
+    let np = pairs.len();
     if TANG {
         assert_eq!(pairs.history.len(), np, "tangential springs missing");
     }
-    let n_chunks = np.div_ceil(chunk);
+    let (lay, hist) = pairs.layout_mut();
+    let n_cross = lay.cross_base.last().copied().unwrap_or(0) as usize;
+    cross_out.resize(n_cross, PairOut::default());
+    cross_roll.resize(if ROLL { n_cross } else { 0 }, [0.0; 3]);
     let eta_const = law.eta.unwrap_or((0.0, 0.0));
-    let (pos, vel, radius) = (&g.pos[..], &g.vel[..], &g.radius[..]);
-    let (omega, inv_mass, inv_i) = (&g.omega[..], &g.inv_mass[..], &g.inv_inertia[..]);
-    let (pi, pj, hist) = pairs.columns_mut();
-    if ROT && TANG && !ROLL && ETA {
-        // The paper's law: the vectorised batches (the same bits as the kernel below).
-        let isa = Isa::detect();
-        let cols = Columns {
-            pos,
-            vel,
-            omega,
-            radius,
-        };
-        out.par_chunks_mut(chunk)
-            .zip(pi.par_chunks(chunk))
-            .zip(pj.par_chunks(chunk))
-            .zip(hist.par_chunks_mut(chunk))
-            .for_each(|(((o, pi), pj), h)| {
-                // SAFETY: the pair indices are < g.len() (checked above), the length of
-                // every column (ROT: the rotation columns exist).
-                unsafe { pair_chunk(isa, law, eta_const, cols, pi, pj, o, h) }
-            });
-        return;
-    }
-    let kernel = |i: usize, j: usize, o: &mut PairOut, h: &mut V3, rt: &mut V3| {
+    let Grains {
+        pos,
+        vel,
+        force,
+        radius,
+        mass,
+        inv_mass,
+        omega,
+        torque,
+        inv_inertia,
+    } = g;
+    let (pos, vel, radius, mass) = (&pos[..], &vel[..], &radius[..], &mass[..]);
+    let (omega, inv_mass, inv_i) = (&omega[..], &inv_mass[..], &inv_inertia[..]);
+    let batched = ROT && TANG && !ROLL && ETA;
+    let isa = Isa::detect();
+    let (force, torque) = (Disjoint::new(force), Disjoint::new(torque));
+    let hist = Disjoint::new(if TANG { hist } else { &mut [] });
+    let (cross_d, roll_d) = (Disjoint::new(cross_out), Disjoint::new(cross_roll));
+    let kernel = |i: usize, j: usize, h: &mut V3| -> Option<(V3, V3, V3)> {
         // SAFETY: i, j < g.len() (the PairList invariant checked above); the rotation
         // columns have the grains' length whenever ROT (and ROLL implies ROT).
         let at = |c: &[V3], k: usize| unsafe { *c.get_unchecked(k) };
@@ -132,14 +135,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         let (ri, rj) = (at1(radius, i), at1(radius, j));
         let rs = ri + rj;
         if dist2 >= rs * rs {
-            *o = PairOut::default();
             if TANG {
                 *h = [0.0; 3]; // the contact opened: its history is dropped
             }
-            if ROLL {
-                *rt = [0.0; 3];
-            }
-            return;
+            return None;
         }
         let dist = dist2.sqrt();
         let n = scale(d, 1.0 / dist);
@@ -159,32 +158,121 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         };
         let f =
             law.evaluate::<TANG, ROLL>(n, rs - dist, v_rel, eta, dt, h, w_rel, r_eff, inv_i_sum);
-        o.force = f.force;
-        if ROT {
-            o.n_cross_ft = cross(n, f.tangential);
-        }
-        if ROLL {
-            *rt = f.rolling_torque;
-        }
+        let nft = if ROT {
+            cross(n, f.tangential)
+        } else {
+            [0.0; 3]
+        };
+        Some((f.force, nft, f.rolling_torque))
     };
-    out.par_chunks_mut(chunk)
-        .zip(pi.par_chunks(chunk))
-        .zip(pj.par_chunks(chunk))
-        .zip(chunks_or_empty(
-            if TANG { hist } else { &mut [] },
-            chunk,
-            n_chunks,
-        ))
-        .zip(chunks_or_empty(rolling, chunk, n_chunks))
-        .for_each(|((((o, pi), pj), h), rt)| {
-            // Stand-ins for the columns of effects that are off (never read).
-            let (mut h_off, mut rt_off) = ([0.0; 3], [0.0; 3]);
-            for (k, ((o, &i), &j)) in o.iter_mut().zip(pi).zip(pj).enumerate() {
-                let h = if TANG { &mut h[k] } else { &mut h_off };
-                let rt = if ROLL { &mut rt[k] } else { &mut rt_off };
-                kernel(i as usize, j as usize, o, h, rt);
+    (0..lay.bounds.len() - 1).into_par_iter().for_each(|q| {
+        let (lo, hi) = (lay.bounds[q] as usize, lay.bounds[q + 1] as usize);
+        let (glo, ghi) = (lay.groups[q] as usize, lay.groups[q + 1] as usize);
+        let (clo, chi) = (lay.cross_base[q] as usize, lay.cross_base[q + 1] as usize);
+        let gmid = glo + (chi - clo);
+        // SAFETY: part q takes its own grains, its group of pairs and its group's cross
+        // slots: disjoint from every other part's (the PairList invariant).
+        let (f, t) = unsafe { (force.range(lo, hi), torque.range(lo, hi)) };
+        let (h, cr, rr) = unsafe {
+            (
+                hist.range(glo, ghi),
+                cross_d.range(clo, chi),
+                roll_d.range(clo, chi),
+            )
+        };
+        for (fk, m) in f.iter_mut().zip(&mass[lo..hi]) {
+            *fk = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
+        }
+        t.fill([0.0; 3]);
+        let (pi, pj) = (&lay.pair_i[glo..ghi], &lay.pair_j[glo..ghi]);
+        let mut sink = Sink {
+            lo,
+            force: f,
+            torque: t,
+        };
+        if batched {
+            // The paper's law: the vectorised batches (the same bits as the kernel below).
+            let cols = Columns {
+                pos,
+                vel,
+                omega,
+                radius,
+            };
+            let (nc, (hc, hn)) = (gmid - glo, h.split_at_mut(gmid - glo));
+            // SAFETY: the pair indices are < g.len() (checked above), the length of every
+            // column (ROT: the rotation columns exist); every j is in part q, so is every
+            // i past the group's cross pairs; `cr` has a slot per cross pair.
+            unsafe {
+                pair_chunk::<true>(
+                    isa,
+                    law,
+                    eta_const,
+                    cols,
+                    &pi[..nc],
+                    &pj[..nc],
+                    hc,
+                    &mut sink,
+                    cr,
+                );
+                pair_chunk::<false>(
+                    isa,
+                    law,
+                    eta_const,
+                    cols,
+                    &pi[nc..],
+                    &pj[nc..],
+                    hn,
+                    &mut sink,
+                    &mut [],
+                );
             }
-        });
+            return;
+        }
+        // Stand-in for the spring of a law without one (never read).
+        let mut h_off = [0.0; 3];
+        for (k, (&i, &j)) in pi.iter().zip(pj).enumerate() {
+            let hk = if TANG { &mut h[k] } else { &mut h_off };
+            let (i, j) = (i as usize, j as usize);
+            let is_cross = k < gmid - glo;
+            let Some((fo, nft, rt)) = kernel(i, j, hk) else {
+                if is_cross {
+                    cr[k] = PairOut::default();
+                    if ROLL {
+                        rr[k] = [0.0; 3];
+                    }
+                }
+                continue;
+            };
+            let jl = j - lo;
+            sink.force[jl] = sub(sink.force[jl], fo);
+            if ROT {
+                let mut tp = scale(nft, radius[j]);
+                if ROLL {
+                    tp = sub(tp, rt);
+                }
+                sink.torque[jl] = add(sink.torque[jl], tp);
+            }
+            if is_cross {
+                cr[k] = PairOut {
+                    force: fo,
+                    n_cross_ft: nft,
+                };
+                if ROLL {
+                    rr[k] = rt;
+                }
+                continue;
+            }
+            let il = i - lo;
+            sink.force[il] = add(sink.force[il], fo);
+            if ROT {
+                let mut tp = scale(nft, radius[i]);
+                if ROLL {
+                    tp = add(tp, rt);
+                }
+                sink.torque[il] = add(sink.torque[il], tp);
+            }
+        }
+    });
 }
 
 /// One wall contact of a grain of radius `r`, mass `m`, 1/I `inv_i`, velocity `v`, spin
@@ -240,9 +328,10 @@ pub struct Kick {
 #[derive(Debug, Clone, Copy)]
 pub struct GatherInput<'a> {
     pub pairs: &'a PairList,
-    pub out: &'a [PairOut],
-    /// Rolling torque on i per pair (empty unless the grain law rolls).
-    pub rolling: &'a [V3],
+    /// The cross pairs' results for their i (the pair pass's cross buffer).
+    pub cross: &'a [PairOut],
+    /// Rolling torque on i per cross pair (empty unless the grain law rolls).
+    pub cross_roll: &'a [V3],
     pub laws: &'a Laws,
     pub wall: &'a Cylinder,
     pub t: f64,
@@ -272,26 +361,26 @@ impl Opened {
     }
 }
 
-/// Gather: total force (and torque) on every grain, then (`KICK`) the closing half kick
-/// and, into `next` (sized by [`Opened::fit`]), the next step's opening half kick and
-/// drift ([`open_chunk`]). Returns the wall statistics and (`KICK`) the next step's
-/// largest squared displacement since the pair list was built (else 0).
-/// `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty unless
-/// `HIST`); `chunk` grains per parallel work item (any length gives the same bits).
+/// Gather (the second pass), part by part: the buffered cross results of the part's
+/// grains added to the forces and torques the pair pass left, then floor and cylinder,
+/// then (`KICK`) the closing half kick and, into `next` (sized by [`Opened::fit`]), the
+/// next step's opening half kick and drift ([`open_chunk`]). Returns the wall statistics
+/// and (`KICK`) the next step's largest squared displacement since the pair list was built
+/// (else 0). `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty
+/// unless `HIST`).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,
     wall_hist: &mut [[V3; 2]],
     next: &mut Opened,
-    chunk: usize,
 ) -> (WallStats, f64) {
-    let chunk = chunk.max(1);
     let n = g.len();
     let p = inp.pairs;
     assert_eq!(p.grains(), n, "pair list built for another grain set");
-    assert_eq!(inp.out.len(), p.len(), "pair pass not run");
+    let n_cross = p.cross_base().last().copied().unwrap_or(0) as usize;
+    assert_eq!(inp.cross.len(), n_cross, "pair pass not run");
     assert!(
-        !ROLL || inp.rolling.len() == p.len(),
+        !ROLL || inp.cross_roll.len() == n_cross,
         "rolling torques missing"
     );
     let x_ref = p.x_ref();
@@ -310,44 +399,56 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
         torque,
         inv_inertia,
     } = g;
-    let n_chunks = n.div_ceil(chunk);
     let omega_factor = inp.kick.omega_factor.filter(|_| KICK && ROT);
     let (h, dt) = (inp.kick.half_dt, inp.dt);
+    let (bounds, out_start, out_buf, out_i) = (p.bounds(), p.out_start(), p.out_buf(), p.out_i());
+    let (force, vel) = (Disjoint::new(force), Disjoint::new(vel));
+    let (torque, omega) = (Disjoint::new(torque), Disjoint::new(omega));
+    let wall_hist = Disjoint::new(wall_hist);
     // The next state's columns, absent (never touched) unless KICK.
-    let nx = chunks_or_empty(
-        if KICK { &mut next.pos[..] } else { &mut [] },
-        chunk,
-        n_chunks,
-    );
-    let nv = chunks_or_empty(
-        if KICK { &mut next.vel[..] } else { &mut [] },
-        chunk,
-        n_chunks,
-    );
-    let nw = chunks_or_empty(
-        if KICK { &mut next.omega[..] } else { &mut [] },
-        chunk,
-        n_chunks,
-    );
-    force
-        .par_chunks_mut(chunk)
-        .zip(vel.par_chunks_mut(chunk))
-        .zip(chunks_or_empty(torque, chunk, n_chunks))
-        .zip(chunks_or_empty(omega, chunk, n_chunks))
-        .zip(chunks_or_empty(wall_hist, chunk, n_chunks))
-        .zip(nx.zip(nv).zip(nw))
-        .enumerate()
-        .map(|(c, (((((f, v), t), w), wh), ((xn, vn), wn)))| {
-            let (lo, hi) = (c * chunk, c * chunk + f.len());
+    let nx = Disjoint::new(if KICK { &mut next.pos[..] } else { &mut [] });
+    let nv = Disjoint::new(if KICK { &mut next.vel[..] } else { &mut [] });
+    let nw = Disjoint::new(if KICK { &mut next.omega[..] } else { &mut [] });
+    (0..bounds.len() - 1)
+        .into_par_iter()
+        .map(|q| {
+            let (lo, hi) = (bounds[q] as usize, bounds[q + 1] as usize);
+            // SAFETY: part q takes its own grains only, disjoint from every other part's.
+            let (f, v, t, w, wh, xn, vn, wn) = unsafe {
+                (
+                    force.range(lo, hi),
+                    vel.range(lo, hi),
+                    torque.range(lo, hi),
+                    omega.range(lo, hi),
+                    wall_hist.range(lo, hi),
+                    nx.range(lo, hi),
+                    nv.range(lo, hi),
+                    nw.range(lo, hi),
+                )
+            };
             let cols = ChunkCols {
-                lo,
                 pos: &pos[lo..hi],
                 radius: &radius[lo..hi],
                 mass: &mass[lo..hi],
                 inv_mass: &inv_mass[lo..hi],
                 inv_i: if ROT { &inv_inertia[lo..hi] } else { &[] },
             };
-            let s = gather_chunk::<ROT, HIST, ROLL, KICK>(inp, cols, f, v, t, w, wh);
+            // The cross pairs (i in this part, j beyond it), in (i, j) order: the last
+            // pairs of their i's rows.
+            let (a, b) = (out_start[q] as usize, out_start[q + 1] as usize);
+            for (&s, &i) in out_buf[a..b].iter().zip(&out_i[a..b]) {
+                let (s, il) = (s as usize, i as usize - lo);
+                let o = inp.cross[s];
+                f[il] = add(f[il], o.force);
+                if ROT {
+                    let mut tp = scale(o.n_cross_ft, cols.radius[il]);
+                    if ROLL {
+                        tp = add(tp, inp.cross_roll[s]);
+                    }
+                    t[il] = add(t[il], tp);
+                }
+            }
+            let s = gather_chunk::<ROT, HIST, KICK>(inp, cols, f, v, t, w, wh);
             if let Some(fac) = omega_factor {
                 for wk in w.iter_mut().flatten() {
                     *wk *= fac;
@@ -379,7 +480,6 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
 /// The read-only columns of grains `lo..lo + pos.len()`.
 #[derive(Clone, Copy)]
 struct ChunkCols<'a> {
-    lo: usize,
     pos: &'a [V3],
     radius: &'a [f64],
     mass: &'a [f64],
@@ -388,10 +488,10 @@ struct ChunkCols<'a> {
     inv_i: &'a [f64],
 }
 
-/// The gather for one chunk of grains: `f`, `v` (and `t`, `w` when `ROT`, `wh` when
-/// `HIST`) are that chunk's columns.
+/// Walls and kick for one part's grains: `f`, `v` (and `t`, `w` when `ROT`, `wh` when
+/// `HIST`) are that part's columns, `f` and `t` holding the grains' pair sums.
 #[allow(clippy::too_many_arguments)]
-fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
+fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool>(
     inp: &GatherInput<'_>,
     c: ChunkCols<'_>,
     f: &mut [V3],
@@ -406,52 +506,17 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK:
     assert!(c.mass.len() == len && c.inv_mass.len() == len);
     assert!(!ROT || (t.len() == len && w.len() == len && c.inv_i.len() == len));
     assert!(!HIST || wh.len() == len);
-    let p = inp.pairs;
-    let (row_start, t_off, t_pairs) = (p.row_start(), p.t_off(), p.t_pairs());
-    assert!(row_start.len() > c.lo + len && t_off.len() > c.lo + len);
-    let (out, roll) = (inp.out, inp.rolling);
-    let (laws, dt, gravity) = (inp.laws, inp.dt, inp.gravity);
+    let (laws, dt) = (inp.laws, inp.dt);
     let r_w = inp.wall.radius_at(inp.t);
     let u_r = inp.wall.radial_speed();
     let present = inp.wall.is_present();
     let mut stats = WallStats::default();
     // Stand-in for the wall springs when they are off (never read).
     let mut wh_off = [[0.0; 3]; 2];
-    // Each grain's pair ranges start where the previous grain's end.
-    let (mut row_a, mut t_a) = (row_start[c.lo] as usize, t_off[c.lo] as usize);
     for k in 0..len {
-        let i = c.lo + k;
         let (m, r) = (c.mass[k], c.radius[k]);
-        let mut fi = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
-        let mut tq = [0.0; 3];
-        // Pairs (i, j): + force on i; pairs (j', i): − force, in ascending pair order.
-        // SAFETY: row_start / t_off (checked long enough above) index `out` / `t_pairs`,
-        // whose entries index `out` (the PairList invariant; `out` has the list's length).
-        let (a, b) = (row_a, row_start[i + 1] as usize);
-        row_a = b;
-        for (q, o) in (a..b).zip(unsafe { out.get_unchecked(a..b) }) {
-            fi = add(fi, o.force);
-            if ROT {
-                let mut tp = scale(o.n_cross_ft, r);
-                if ROLL {
-                    tp = add(tp, roll[q]);
-                }
-                tq = add(tq, tp);
-            }
-        }
-        let (a, b) = (t_a, t_off[i + 1] as usize);
-        t_a = b;
-        for &q in unsafe { t_pairs.get_unchecked(a..b) } {
-            let o = unsafe { out.get_unchecked(q as usize) };
-            fi = sub(fi, o.force);
-            if ROT {
-                let mut tp = scale(o.n_cross_ft, r);
-                if ROLL {
-                    tp = sub(tp, roll[q as usize]);
-                }
-                tq = add(tq, tp);
-            }
-        }
+        let mut fi = f[k];
+        let mut tq = if ROT { t[k] } else { [0.0; 3] };
         let x = c.pos[k];
         let ii = if ROT { c.inv_i[k] } else { 0.0 };
         let props = (r, m, ii);
@@ -520,4 +585,200 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK:
         }
     }
     stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::contact::{DampingModel, NormalModel, RollingModel, TangentialModel};
+    use crate::dem::solver::Solver;
+    use crate::walls::Motion;
+
+    fn rng(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// 6 × 6 × 8 grains of diameter ~1 mm on a jittered lattice 0.97 mm apart (every
+    /// neighbour overlaps), the bottom layer on the floor, the outer ones pressed into a
+    /// cylinder of radius 3 mm, with random velocities and spins.
+    fn packing(polydisperse: bool) -> Grains {
+        let (mut pos, mut radius) = (Vec::new(), Vec::new());
+        let mut s = 5u64;
+        for z in 0..8 {
+            for y in 0..6 {
+                for x in 0..6 {
+                    let j = [rng(&mut s), rng(&mut s), rng(&mut s)];
+                    let c = |k: usize, j: f64| (k as f64 - 2.5) * 0.97e-3 + 2e-5 * j;
+                    pos.push([
+                        c(x, j[0]),
+                        c(y, j[1]),
+                        0.49e-3 + z as f64 * 0.97e-3 + 2e-5 * j[2],
+                    ]);
+                    radius.push(if polydisperse {
+                        0.5e-3 * (1.0 + 0.03 * rng(&mut s))
+                    } else {
+                        0.5e-3
+                    });
+                }
+            }
+        }
+        let mut g = Grains::new(pos, radius, 2500.0, true);
+        for (v, w) in g.vel.iter_mut().zip(&mut g.omega) {
+            *v = [0.05 * rng(&mut s), 0.05 * rng(&mut s), 0.05 * rng(&mut s)];
+            *w = [50.0 * rng(&mut s), 50.0 * rng(&mut s), 50.0 * rng(&mut s)];
+        }
+        g
+    }
+
+    fn law(rolling: bool) -> ContactLaw {
+        ContactLaw {
+            normal: NormalModel::Linear { k_n: 1.45e4 },
+            damping: DampingModel::Viscous {
+                beta_n: 0.0912,
+                tangential_fraction: 0.5,
+            },
+            tangential: TangentialModel::LinearHistory {
+                k_s: 1.2e4,
+                mu: 0.445,
+            },
+            rolling: if rolling {
+                RollingModel::ConstantTorque { mu_r: 0.1 }
+            } else {
+                RollingModel::None
+            },
+        }
+    }
+
+    /// The forces and torques of a first evaluation (all springs zero), by an independent
+    /// sequential loop: every pair i < j in (i, j) order, found by brute force and evaluated
+    /// with the general `ContactLaw::evaluate`, added onto m g (+F at i, −F at j), then
+    /// floor and cylinder.
+    fn reference(g: &Grains, laws: &Laws, wall: &Cylinder, gravity: V3, dt: f64) -> Vec<u64> {
+        let n = g.len();
+        let mut f: Vec<V3> = g.mass.iter().map(|m| scale(gravity, *m)).collect();
+        let mut t = vec![[0.0; 3]; n];
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = sub(g.pos[j], g.pos[i]);
+                let (ri, rj) = (g.radius[i], g.radius[j]);
+                let dist = dot(d, d).sqrt();
+                if dist >= ri + rj {
+                    continue;
+                }
+                let n = scale(d, 1.0 / dist);
+                let ws = add(scale(g.omega[i], ri), scale(g.omega[j], rj));
+                let c = ContactKinematics {
+                    n,
+                    overlap: ri + rj - dist,
+                    v_rel: add(sub(g.vel[i], g.vel[j]), cross(ws, n)),
+                    w_rel: sub(g.omega[i], g.omega[j]),
+                    m_eff: 1.0 / (g.inv_mass[i] + g.inv_mass[j]),
+                    r_eff: ri * rj / (ri + rj),
+                    inv_i_sum: g.inv_inertia[i] + g.inv_inertia[j],
+                };
+                let r = laws.grain.evaluate(&c, dt, &mut [0.0; 3]);
+                let nft = cross(n, r.tangential);
+                f[i] = add(f[i], r.force);
+                f[j] = sub(f[j], r.force);
+                t[i] = add(t[i], add(scale(nft, ri), r.rolling_torque));
+                t[j] = add(t[j], sub(scale(nft, rj), r.rolling_torque));
+            }
+        }
+        let r_w = wall.radius_at(0.0);
+        for k in 0..n {
+            let (x, r) = (g.pos[k], g.radius[k]);
+            let props = (r, g.mass[k], g.inv_inertia[k]);
+            // The gather's contact tests (centre below r; beyond r_w − r from the axis).
+            if x[2] < r {
+                let gap = floor_gap(x);
+                let nw = scale(gap.normal, -1.0);
+                let (fw, tw) = wall_contact::<true>(
+                    &laws.floor,
+                    props,
+                    g.vel[k],
+                    g.omega[k],
+                    nw,
+                    r - gap.gap,
+                    [0.0; 3],
+                    dt,
+                    &mut [0.0; 3],
+                );
+                f[k] = add(f[k], fw);
+                t[k] = add(t[k], tw);
+            }
+            if x[0] * x[0] + x[1] * x[1] > (r_w - r) * (r_w - r) {
+                let gap = cylinder_gap(r_w, x);
+                let nw = scale(gap.normal, -1.0);
+                let (fw, tw) = wall_contact::<true>(
+                    &laws.cylinder,
+                    props,
+                    g.vel[k],
+                    g.omega[k],
+                    nw,
+                    r - gap.gap,
+                    scale(nw, 0.0),
+                    dt,
+                    &mut [0.0; 3],
+                );
+                f[k] = add(f[k], fw);
+                t[k] = add(t[k], tw);
+            }
+        }
+        f.iter().chain(&t).flatten().map(|x| x.to_bits()).collect()
+    }
+
+    /// The scattered sums of the solver, cut into 1, 3 and 4 parts (on as many threads),
+    /// equal the sequential reference bit for bit: the paper's law on equal grains (the
+    /// vectorised batches), unequal grains (the scalar kernel) and the rolling torque.
+    #[test]
+    fn scattered_forces_equal_a_sequential_pair_loop_bit_for_bit() {
+        let wall = Cylinder {
+            r0_m: 3.0e-3,
+            motion: Motion::Radial { u_r_m_per_s: 0.0 },
+        };
+        let (gravity, dt) = ([0.0, 0.0, -9.81], 1e-7);
+        for (poly, rolling) in [(false, false), (true, false), (false, true)] {
+            let g = packing(poly);
+            let laws = Laws {
+                grain: law(rolling),
+                floor: law(rolling),
+                cylinder: law(false),
+            };
+            let want = reference(&g, &laws, &wall, gravity, dt);
+            // The packing has many contacts, floor and cylinder ones among them.
+            let walls = (0..g.len())
+                .filter(|&k| {
+                    g.pos[k][2] < g.radius[k] || cylinder_gap(wall.r0_m, g.pos[k]).gap < g.radius[k]
+                })
+                .count();
+            assert!(walls > 100, "{walls} wall contacts");
+            for threads in [1, 3, 4] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let s = pool.install(|| {
+                    Solver::new(g.clone(), laws, wall, gravity, dt, 1e-4, true, None, false)
+                });
+                assert_eq!(s.pairs.parts(), threads);
+                let cross = s.pairs.cross_base().last().copied().unwrap_or(0);
+                assert!(threads == 1 || cross > 20, "{cross} cross pairs");
+                let h = s.grains();
+                let got: Vec<u64> = h
+                    .force
+                    .iter()
+                    .chain(&h.torque)
+                    .flatten()
+                    .map(|x| x.to_bits())
+                    .collect();
+                assert!(
+                    got == want,
+                    "poly {poly} rolling {rolling}, {threads} parts differ from the reference"
+                );
+            }
+        }
+    }
 }

@@ -8,6 +8,7 @@
 //! - [`pairs`], [`forces`], [`solver`]: Verlet list with skin, force passes, time step;
 //!   [`chunks`]: how the parallel passes split their work; [`verlet`]: the opening half step;
 //!   [`pair_batch`]: the paper's grain law on vectorised batches of touching pairs;
+//!   [`parts`]: the split of the grains that the scattering force pass writes by;
 //! - [`packing`]: pluviation and the packing cache; [`lammps`]: LAMMPS data reader;
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
 
@@ -20,6 +21,7 @@ pub mod lammps;
 pub mod packing;
 pub mod pair_batch;
 pub mod pairs;
+pub mod parts;
 pub mod rng;
 pub mod scene;
 pub mod setup;

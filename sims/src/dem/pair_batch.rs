@@ -218,24 +218,37 @@ pub struct Columns<'a> {
     pub radius: &'a [f64],
 }
 
-/// One chunk of the pair list: pairs (`pi[k]`, `pj[k]`), results `o[k]`, springs `h[k]`.
+/// Where a part's pair results go: the force and torque columns of its own grains
+/// `lo..lo + force.len()`, onto which every pair adds −F (and R_j n × F_t) at j and, unless
+/// it is a cross pair (i in a lower part), +F (and R_i n × F_t) at i.
+pub struct Sink<'a> {
+    pub lo: usize,
+    pub force: &'a mut [V3],
+    pub torque: &'a mut [V3],
+}
+
+/// Pairs (`pi[k]`, `pj[k]`) with springs `h[k]`, in order, scattered into `sink`; with
+/// `CROSS` the force on i and n × F_t go to `cross[k]` instead (zero for pairs apart).
 ///
 /// # Safety
-/// Every `pi[k]`, `pj[k]` must be below the length of every column of `c`.
+/// Every `pi[k]`, `pj[k]` must be below the length of every column of `c`; every `pj[k]`
+/// (and, unless `CROSS`, `pi[k]`) in `sink.lo..sink.lo + len` for the length `len` of
+/// both sink columns; with `CROSS`, `cross` at least as long as `pi`.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn pair_chunk(
+pub unsafe fn pair_chunk<const CROSS: bool>(
     isa: Isa,
     law: &PairLaw,
     eta: (f64, f64),
     c: Columns<'_>,
     pi: &[u32],
     pj: &[u32],
-    o: &mut [PairOut],
     h: &mut [V3],
+    sink: &mut Sink<'_>,
+    cross: &mut [PairOut],
 ) {
     SCRATCH.with_borrow_mut(|sc| {
-        // SAFETY: the caller's bound on the pair indices.
-        unsafe { pair_chunk_in(sc, isa, law, eta, c, pi, pj, o, h) }
+        // SAFETY: the caller's bounds.
+        unsafe { pair_chunk_in::<CROSS>(sc, isa, law, eta, c, pi, pj, h, sink, cross) }
     })
 }
 
@@ -262,7 +275,7 @@ thread_local! {
 /// # Safety
 /// As [`pair_chunk`].
 #[allow(clippy::too_many_arguments)]
-unsafe fn pair_chunk_in(
+unsafe fn pair_chunk_in<const CROSS: bool>(
     sc: &mut Scratch,
     isa: Isa,
     law: &PairLaw,
@@ -270,27 +283,27 @@ unsafe fn pair_chunk_in(
     c: Columns<'_>,
     pi: &[u32],
     pj: &[u32],
-    o: &mut [PairOut],
     h: &mut [V3],
+    sink: &mut Sink<'_>,
+    cross: &mut [PairOut],
 ) {
     let Scratch { a, b, slot } = sc;
+    assert!(pj.len() == pi.len() && h.len() == pi.len());
+    assert!(!CROSS || cross.len() >= pi.len());
+    assert_eq!(sink.force.len(), sink.torque.len());
+    let lo = sink.lo;
     // SAFETY: the caller's bound on the pair indices.
     let at = |col: &[V3], k: u32| unsafe { *col.get_unchecked(k as usize) };
     let at1 = |col: &[f64], k: u32| unsafe { *col.get_unchecked(k as usize) };
     for (s, (pi, pj)) in pi.chunks(BATCH).zip(pj.chunks(BATCH)).enumerate() {
         let base = s * BATCH;
-        let (ob, hb) = (&mut o[base..base + pi.len()], &mut h[base..base + pi.len()]);
+        let hb = &mut h[base..base + pi.len()];
         // Pass 1, branch-free (touching or not is unpredictable): every pair's geometry
-        // and spring go to lane nt, which only a touching pair keeps; every slot gets zeros
-        // (a pair apart drops its spring), which the batch overwrites for touching ones.
+        // and spring go to lane nt, which only a touching pair keeps; every spring slot
+        // gets zeros (a pair apart drops its spring), which the batch overwrites for
+        // touching ones (and so do cross slots).
         let mut nt = 0;
-        for (k, (((&i, &j), ok), hk)) in pi
-            .iter()
-            .zip(pj)
-            .zip(ob.iter_mut())
-            .zip(hb.iter_mut())
-            .enumerate()
-        {
+        for (k, ((&i, &j), hk)) in pi.iter().zip(pj).zip(hb.iter_mut()).enumerate() {
             let d = sub(at(c.pos, j), at(c.pos, i));
             let dist2 = dot(d, d);
             let rs = at1(c.radius, i) + at1(c.radius, j);
@@ -302,13 +315,16 @@ unsafe fn pair_chunk_in(
             a.dist2[q] = dist2;
             a.rs[q] = rs;
             slot[q] = k as u32;
-            *ok = PairOut::default();
             *hk = [0.0; 3];
+            if CROSS {
+                // SAFETY: base + k < pi.len() <= cross.len() (asserted).
+                unsafe { *cross.get_unchecked_mut(base + k) = PairOut::default() };
+            }
             nt += (dist2 < rs * rs) as usize;
         }
         // Pass 2: the velocities of the touching pairs, then the batch.
-        // SAFETY (here and in the write-back): slot[..nt] was written by this block's pass
-        // 1, with indices k < pi.len() = pj.len() = ob.len() = hb.len().
+        // SAFETY (here and in the scatter): slot[..nt] was written by this block's pass
+        // 1, with indices k < pi.len() = pj.len() = hb.len().
         for (q, &k) in slot[..nt].iter().enumerate() {
             debug_assert!((k as usize) < pi.len());
             let (i, j) = unsafe { (*pi.get_unchecked(k as usize), *pj.get_unchecked(k as usize)) };
@@ -321,13 +337,35 @@ unsafe fn pair_chunk_in(
             }
         }
         evaluate_batch(isa, law, eta, a, b, nt);
+        // Scatter in pair order: the order of the additions onto each grain is the order
+        // of the list.
         for (l, &k) in slot[..nt].iter().enumerate() {
             let k = k as usize;
+            let f = [b.f[0][l], b.f[1][l], b.f[2][l]];
+            let nft = [b.nft[0][l], b.nft[1][l], b.nft[2][l]];
+            // SAFETY: k < pi.len() (above); j − lo (and i − lo unless CROSS) below the
+            // sink's length, and base + k below cross's (the caller's bounds).
             unsafe {
-                *ob.get_unchecked_mut(k) = PairOut {
-                    force: [b.f[0][l], b.f[1][l], b.f[2][l]],
-                    n_cross_ft: [b.nft[0][l], b.nft[1][l], b.nft[2][l]],
-                };
+                let (i, j) = (*pi.get_unchecked(k), *pj.get_unchecked(k));
+                let jl = j as usize - lo;
+                debug_assert!(jl < sink.force.len());
+                let fj = sink.force.get_unchecked_mut(jl);
+                *fj = sub(*fj, f);
+                let tj = sink.torque.get_unchecked_mut(jl);
+                *tj = add(*tj, scale(nft, at1(c.radius, j)));
+                if CROSS {
+                    *cross.get_unchecked_mut(base + k) = PairOut {
+                        force: f,
+                        n_cross_ft: nft,
+                    };
+                } else {
+                    let il = i as usize - lo;
+                    debug_assert!(il < sink.force.len());
+                    let fi = sink.force.get_unchecked_mut(il);
+                    *fi = add(*fi, f);
+                    let ti = sink.torque.get_unchecked_mut(il);
+                    *ti = add(*ti, scale(nft, at1(c.radius, i)));
+                }
                 *hb.get_unchecked_mut(k) = [b.h[0][l], b.h[1][l], b.h[2][l]];
             }
         }

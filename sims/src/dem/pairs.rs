@@ -3,12 +3,27 @@
 //! Pairs (i < j) within 2 R_max + skin are listed (half list from the shared
 //! [`NeighbourList`]); the list is rebuilt when any grain moved more than skin/2 since the
 //! last build, so no contact can be missed. Each pair slot carries its tangential spring;
-//! on a rebuild the springs of surviving pairs are carried over by merging the two sorted
-//! lists, new pairs start at zero. A transposed index (the pairs where a grain is j) lets
-//! the force gather run per grain in a fixed order: deterministic for any thread count.
+//! on a rebuild the springs of surviving pairs are carried over by merging the two lists in
+//! (i, j) order, new pairs start at zero.
+//!
+//! For the scattering force pass the grains are cut into contiguous parts
+//! ([`super::parts`]) and the pairs are stored grouped by the part of j, in (i, j) order
+//! within a group: a group starts with its "cross" pairs (i in a lower part), then its
+//! internal ones. With one part the storage is the plain (i, j) order.
 
+use super::parts::balanced_bounds;
 use super::vec3::V3;
 use crate::neighbours::{CellGrid, NeighbourList};
+
+/// What the pair pass reads of the list (see the accessors of the same names).
+#[derive(Clone, Copy)]
+pub struct Layout<'a> {
+    pub pair_i: &'a [u32],
+    pub pair_j: &'a [u32],
+    pub bounds: &'a [u32],
+    pub groups: &'a [u32],
+    pub cross_base: &'a [u32],
+}
 
 #[derive(Debug, Default)]
 pub struct PairList {
@@ -17,20 +32,39 @@ pub struct PairList {
     pub cutoff: f64,
     pub skin: f64,
     // Invariant after every `rebuild` for n grains (the force loops read unchecked on it):
-    // `pair_i`, `pair_j` < n; `row_start`, `t_off` have n + 1 entries ending at `len()`;
-    // `t_pairs` entries < `len()`. Private, so that only `rebuild` writes them.
+    // `pair_i`, `pair_j` < n; `lex` a permutation of 0..len(); `bounds`, `groups`,
+    // `cross_base`, `out_start` have parts + 1 non-decreasing entries, `bounds` from 0 to
+    // n, `groups` from 0 to len(), `cross_base` and `out_start` from 0 to the cross-pair
+    // count; every `out_buf` entry < that count and `out_i` entries in their part. Private,
+    // so that only `rebuild` writes them.
     pair_i: Vec<u32>,
     pair_j: Vec<u32>,
-    /// `row_start[i]..row_start[i + 1]` indexes the pairs (i, j > i).
-    row_start: Vec<u32>,
-    /// `t_off[j]..t_off[j + 1]` indexes `t_pairs`: the pairs in which grain j is the j.
-    t_off: Vec<u32>,
-    t_pairs: Vec<u32>,
+    /// Grains the list was built for.
+    n: usize,
+    /// Parts the next rebuild cuts the grains into.
+    parts_wanted: usize,
+    /// `bounds[q]..bounds[q + 1]`: the grains of part q.
+    bounds: Vec<u32>,
+    /// `groups[q]..groups[q + 1]`: the pairs (i, j) with j in part q; the first
+    /// `cross_base[q + 1] − cross_base[q]` of them have i in a lower part.
+    groups: Vec<u32>,
+    /// Offset of group q's cross pairs in the cross buffer.
+    cross_base: Vec<u32>,
+    /// `out_start[p]..out_start[p + 1]` indexes `out_buf` / `out_i`: the cross pairs whose
+    /// i is in part p, in (i, j) order (their buffer slots and their i).
+    out_start: Vec<u32>,
+    out_buf: Vec<u32>,
+    out_i: Vec<u32>,
+    /// Storage index of each pair in (i, j) order.
+    lex: Vec<u32>,
     /// Tangential spring force on i per pair; empty when friction is off.
     pub history: Vec<V3>,
     old_i: Vec<u32>,
     old_j: Vec<u32>,
+    old_lex: Vec<u32>,
     old_history: Vec<V3>,
+    /// Rebuild scratch: pairs per grain as j, then a cursor per group.
+    scratch: Vec<u32>,
     /// Positions at the last build.
     x_ref: Vec<V3>,
     pub builds: u64,
@@ -45,6 +79,7 @@ impl PairList {
             cutoff,
             skin,
             with_history,
+            parts_wanted: 1,
             ..Default::default()
         }
     }
@@ -55,37 +90,111 @@ impl PairList {
 
     /// Grains the list was last built for (0 before the first build).
     pub fn grains(&self) -> usize {
-        self.row_start.len().saturating_sub(1)
+        self.n
     }
 
-    /// First grain of each pair (ascending).
+    /// First grain of each stored pair.
     pub fn pair_i(&self) -> &[u32] {
         &self.pair_i
     }
 
-    /// Second grain of each pair (j > i; ascending within a row).
+    /// Second grain of each stored pair (j > i).
     pub fn pair_j(&self) -> &[u32] {
         &self.pair_j
     }
 
-    /// `row_start()[i]..row_start()[i + 1]`: the pairs (i, j).
-    pub fn row_start(&self) -> &[u32] {
-        &self.row_start
+    /// Storage index of each pair in (i, j) order (the identity with one part).
+    pub fn lex(&self) -> &[u32] {
+        &self.lex
     }
 
-    /// `t_off()[j]..t_off()[j + 1]` indexes [`Self::t_pairs`]: the pairs (i, j) of grain j.
-    pub fn t_off(&self) -> &[u32] {
-        &self.t_off
+    /// The springs in (i, j) order (empty when friction is off): independent of the parts,
+    /// for checkpoints.
+    pub fn springs_in_order(&self) -> Vec<V3> {
+        if self.history.is_empty() {
+            return Vec::new();
+        }
+        self.lex.iter().map(|&k| self.history[k as usize]).collect()
     }
 
-    /// Pair indices grouped by their second grain, ascending within each group.
-    pub fn t_pairs(&self) -> &[u32] {
-        &self.t_pairs
+    /// Set the springs from [`Self::springs_in_order`]'s order; `false` (nothing changed)
+    /// when `h` has another length than the springs.
+    pub fn set_springs_in_order(&mut self, h: &[V3]) -> bool {
+        if h.len() != self.history.len() {
+            return false;
+        }
+        for (&k, &hk) in self.lex.iter().zip(h) {
+            self.history[k as usize] = hk;
+        }
+        true
     }
 
-    /// The pair columns and the springs, for the pair pass (springs mutable).
-    pub fn columns_mut(&mut self) -> (&[u32], &[u32], &mut [V3]) {
-        (&self.pair_i, &self.pair_j, &mut self.history)
+    /// Cut the grains into `parts` parts at the next rebuild (never changes the bits).
+    pub fn set_parts(&mut self, parts: usize) {
+        self.parts_wanted = parts.max(1);
+    }
+
+    /// Lay the same pairs out again in `parts` parts now (springs kept; not counted as a
+    /// build): the list is a function of the positions of the last build alone.
+    pub fn relayout(&mut self, parts: usize) {
+        if self.n == 0 || self.parts() == parts.max(1) {
+            self.set_parts(parts);
+            return;
+        }
+        self.set_parts(parts);
+        let (builds, x_ref) = (self.builds, std::mem::take(&mut self.x_ref));
+        self.rebuild(&x_ref);
+        self.builds = builds;
+    }
+
+    /// Parts of the last build.
+    pub fn parts(&self) -> usize {
+        self.bounds.len().saturating_sub(1)
+    }
+
+    /// `bounds()[q]..bounds()[q + 1]`: the grains of part q.
+    pub fn bounds(&self) -> &[u32] {
+        &self.bounds
+    }
+
+    /// `groups()[q]..groups()[q + 1]`: the stored pairs whose j is in part q.
+    pub fn groups(&self) -> &[u32] {
+        &self.groups
+    }
+
+    /// `cross_base()[q]..cross_base()[q + 1]`: the cross-buffer slots of group q's first
+    /// pairs, those whose i is in a lower part.
+    pub fn cross_base(&self) -> &[u32] {
+        &self.cross_base
+    }
+
+    /// Cross pairs (in the cross buffer) whose i is in part p: `out_start()[p]..
+    /// out_start()[p + 1]` indexes `out_buf()` (buffer slots) and `out_i()` (their i),
+    /// in (i, j) order.
+    pub fn out_start(&self) -> &[u32] {
+        &self.out_start
+    }
+
+    pub fn out_buf(&self) -> &[u32] {
+        &self.out_buf
+    }
+
+    pub fn out_i(&self) -> &[u32] {
+        &self.out_i
+    }
+
+    /// The layout and the springs, for the pair pass (springs mutable).
+    pub fn layout_mut(&mut self) -> (Layout<'_>, &mut [V3]) {
+        (
+            Layout {
+                pair_i: &self.pair_i,
+                pair_j: &self.pair_j,
+                bounds: &self.bounds,
+                groups: &self.groups,
+                cross_base: &self.cross_base,
+            },
+            &mut self.history,
+        )
     }
 
     /// The positions of the last build (checkpoints rebuild the list from them).
@@ -124,59 +233,107 @@ impl PairList {
 
     /// Rebuild for `pos`, carrying tangential springs of pairs present in both lists.
     pub fn rebuild(&mut self, pos: &[V3]) {
-        let with_history = self.with_history;
         std::mem::swap(&mut self.pair_i, &mut self.old_i);
         std::mem::swap(&mut self.pair_j, &mut self.old_j);
+        std::mem::swap(&mut self.lex, &mut self.old_lex);
         std::mem::swap(&mut self.history, &mut self.old_history);
         self.grid.rebuild(pos);
         self.list.build(&self.grid, pos, self.cutoff, true);
         let n = pos.len();
-        self.row_start.clear();
-        self.row_start.extend_from_slice(self.list.offsets());
-        self.pair_i.clear();
-        self.pair_j.clear();
+        self.n = n;
+        let np = self.list.offsets()[n] as usize;
+        // Pairs per grain as j: a part's work is its pairs plus its grains (gravity,
+        // walls, kicks, about as much as two pairs each).
+        let per_j = &mut self.scratch;
+        per_j.clear();
+        per_j.resize(n, 0);
         for i in 0..n {
             for &j in self.list.of(i) {
-                self.pair_i.push(i as u32);
-                self.pair_j.push(j);
+                per_j[j as usize] += 1;
             }
         }
-        if with_history {
+        balanced_bounds(
+            n,
+            self.parts_wanted,
+            |g| per_j[g] as u64 + 2,
+            &mut self.bounds,
+        );
+        let parts = self.bounds.len() - 1;
+        let bounds = &self.bounds;
+        let part = |g: u32| bounds.partition_point(|&b| b <= g) - 1;
+        // Group sizes and cross counts.
+        self.groups.clear();
+        self.groups.resize(parts + 1, 0);
+        self.cross_base.clear();
+        self.cross_base.resize(parts + 1, 0);
+        for i in 0..n {
+            let pi = part(i as u32);
+            for &j in self.list.of(i) {
+                let q = part(j);
+                self.groups[q + 1] += 1;
+                self.cross_base[q + 1] += (pi != q) as u32;
+            }
+        }
+        for q in 0..parts {
+            self.groups[q + 1] += self.groups[q];
+            self.cross_base[q + 1] += self.cross_base[q];
+        }
+        // Place the pairs in (i, j) order at their group's cursor: (i, j) order within
+        // each group, cross pairs (smaller i) first.
+        let cursor = &mut self.scratch;
+        cursor.clear();
+        cursor.extend_from_slice(&self.groups[..parts]);
+        self.pair_i.clear();
+        self.pair_i.resize(np, 0);
+        self.pair_j.clear();
+        self.pair_j.resize(np, 0);
+        self.lex.clear();
+        self.out_start.clear();
+        self.out_start.resize(parts + 1, 0);
+        self.out_buf.clear();
+        self.out_i.clear();
+        for i in 0..n {
+            let pi = part(i as u32);
+            for &j in self.list.of(i) {
+                let q = part(j);
+                let k = cursor[q] as usize;
+                cursor[q] += 1;
+                self.pair_i[k] = i as u32;
+                self.pair_j[k] = j;
+                self.lex.push(k as u32);
+                if pi != q {
+                    self.out_buf
+                        .push(k as u32 - self.groups[q] + self.cross_base[q]);
+                    self.out_i.push(i as u32);
+                    self.out_start[pi + 1] += 1;
+                }
+            }
+        }
+        for p in 0..parts {
+            self.out_start[p + 1] += self.out_start[p];
+        }
+        if self.with_history {
             self.history.clear();
-            self.history.resize(self.pair_i.len(), [0.0; 3]);
-            // Merge: both lists are sorted by (i, j).
+            self.history.resize(np, [0.0; 3]);
+            // Merge the two lists in (i, j) order.
+            let key = |pi: &[u32], pj: &[u32], k: u32| (pi[k as usize], pj[k as usize]);
             let mut p = 0;
-            for q in 0..self.pair_i.len() {
-                let key = (self.pair_i[q], self.pair_j[q]);
-                while p < self.old_i.len() && (self.old_i[p], self.old_j[p]) < key {
+            for &q in &self.lex {
+                let want = key(&self.pair_i, &self.pair_j, q);
+                while p < self.old_lex.len()
+                    && key(&self.old_i, &self.old_j, self.old_lex[p]) < want
+                {
                     p += 1;
                 }
-                if p < self.old_i.len() && (self.old_i[p], self.old_j[p]) == key {
-                    self.history[q] = self.old_history[p];
+                if p < self.old_lex.len() && key(&self.old_i, &self.old_j, self.old_lex[p]) == want
+                {
+                    self.history[q as usize] = self.old_history[self.old_lex[p] as usize];
                 }
             }
         }
-        // Transposed index, pairs in ascending order for each j.
-        self.t_off.clear();
-        self.t_off.resize(n + 1, 0);
-        for &j in &self.pair_j {
-            self.t_off[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            self.t_off[k + 1] += self.t_off[k];
-        }
-        self.t_pairs.clear();
-        self.t_pairs.resize(self.pair_j.len(), 0);
-        // Cursor per j: reuse old_j's storage as scratch.
-        self.old_j.clear();
-        self.old_j.extend_from_slice(&self.t_off[..n]);
-        for (k, &j) in self.pair_j.iter().enumerate() {
-            let c = &mut self.old_j[j as usize];
-            self.t_pairs[*c as usize] = k as u32;
-            *c += 1;
-        }
-        self.old_j.clear();
         self.old_i.clear();
+        self.old_j.clear();
+        self.old_lex.clear();
         self.old_history.clear();
         self.x_ref.clear();
         self.x_ref.extend_from_slice(pos);

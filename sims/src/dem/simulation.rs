@@ -135,7 +135,7 @@ impl DemSimulation {
     /// Fix the work split of the parallel passes (`None`: from the work and the thread
     /// count). For tests and profiling: the bits are the same for any split.
     pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
-        self.solver.chunks = chunks;
+        self.solver.set_chunks(chunks);
     }
 
     /// Mutable access for tests and setups that prescribe initial velocities.

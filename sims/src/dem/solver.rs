@@ -49,9 +49,10 @@ pub struct Solver {
     /// `Some(largest squared displacement)` while `next` holds the opened next step.
     next_d2: Option<f64>,
     pub pairs: PairList,
-    out: Vec<PairOut>,
-    /// Rolling torque on i per pair (empty unless the grain law rolls).
-    rolling: Vec<V3>,
+    /// The pair pass's cross buffer: results for i of the pairs whose i is in a lower part.
+    cross: Vec<PairOut>,
+    /// Rolling torque on i per cross pair (empty unless the grain law rolls).
+    cross_roll: Vec<V3>,
     pub laws: Laws,
     /// `laws.grain` resolved for the pair loop.
     pair_law: PairLaw,
@@ -70,9 +71,10 @@ pub struct Solver {
     pub omega_factor: Option<f64>,
     pub ledger: Option<EnergyLedger>,
     hist: bool,
-    /// A fixed work split for the parallel passes (tests); `None`: from the work and the
-    /// thread count ([`Chunks::for_work`]). Never changes the bits.
-    pub chunks: Option<Chunks>,
+    /// A fixed work split for the parallel passes (tests; set with [`Self::set_chunks`]);
+    /// `None`: from the work and the thread count ([`Chunks::for_work`]). Never changes
+    /// the bits.
+    chunks: Option<Chunks>,
 }
 
 impl Solver {
@@ -95,8 +97,8 @@ impl Solver {
             pairs: PairList::new(r_max, skin, hist),
             next: Opened::default(),
             next_d2: None,
-            out: Vec::new(),
-            rolling: Vec::new(),
+            cross: Vec::new(),
+            cross_roll: Vec::new(),
             pair_law: PairLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
             laws,
             wall,
@@ -117,7 +119,7 @@ impl Solver {
             chunks: None,
             grains,
         };
-        s.pairs.rebuild(&s.grains.pos);
+        s.rebuild_pairs();
         s.compute_forces::<false>();
         if energy {
             let e = s.total_energy_j();
@@ -156,37 +158,52 @@ impl Solver {
         }
     }
 
-    /// The work split of the parallel passes now (the pair count changes at rebuilds).
+    /// The work split of the parallel passes now.
     fn split(&self) -> Chunks {
-        self.chunks.unwrap_or_else(|| {
-            Chunks::for_work(
-                self.pairs.len(),
-                self.grains.len(),
-                rayon::current_num_threads(),
-            )
-        })
+        let auto = Chunks::for_work(self.grains.len(), rayon::current_num_threads());
+        match self.chunks {
+            Some(c) if c.parts == 0 => Chunks {
+                parts: auto.parts,
+                ..c
+            },
+            Some(c) => c,
+            None => auto,
+        }
+    }
+
+    /// Fix the work split (`None`: from the work and the thread count); the pair list is
+    /// laid out again at once if its number of parts changes. Never changes the bits.
+    pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
+        self.chunks = chunks;
+        self.pairs.relayout(self.split().parts);
+    }
+
+    /// Rebuild the pair list for the current positions, in as many parts as the split has.
+    fn rebuild_pairs(&mut self) {
+        self.pairs.set_parts(self.split().parts);
+        self.pairs.rebuild(&self.grains.pos);
     }
 
     /// Forces and torques of the current state; with `KICK` also the closing half kick
     /// (and ω ← f ω) of a step, in the same pass over the grains.
     fn compute_forces<const KICK: bool>(&mut self) {
-        let split = self.split();
         let rot = self.grains.rotation();
         let law = self.pair_law;
         let (tang, roll, eta) = (law.tangential, law.rolling, law.eta.is_some());
-        let (g, p, o, r, dt) = (
-            &self.grains,
+        let (g, p, o, r, dt, grav) = (
+            &mut self.grains,
             &mut self.pairs,
-            &mut self.out,
-            &mut self.rolling,
+            &mut self.cross,
+            &mut self.cross_roll,
             self.dt,
+            self.gravity,
         );
         // One monomorphised loop per combination of effects (rolling or springs imply ROT).
         macro_rules! pass {
             ($($rot:literal $tang:literal $roll:literal $eta:literal),*) => {
                 match (rot, tang, roll, eta) {
                     $(($rot, $tang, $roll, $eta) => {
-                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt, split.pairs)
+                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt, grav)
                     })*
                     _ => unreachable!("a torque-free grain set with a torque-giving law"),
                 }
@@ -201,8 +218,8 @@ impl Solver {
         );
         let inp = GatherInput {
             pairs: &self.pairs,
-            out: &self.out,
-            rolling: &self.rolling,
+            cross: &self.cross,
+            cross_roll: &self.cross_roll,
             laws: &self.laws,
             wall: &self.wall,
             t: self.time,
@@ -221,7 +238,7 @@ impl Solver {
             ($($rot:literal $hist:literal $roll:literal),*) => {
                 match (rot, self.hist, roll) {
                     $(($rot, $hist, $roll) => {
-                        gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next, split.grains)
+                        gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next)
                     })*
                     _ => unreachable!("rolling without rotation columns"),
                 }
@@ -295,7 +312,7 @@ impl Solver {
             return Err(self.non_finite());
         }
         if self.pairs.needs_rebuild(self.grains.len(), d2) {
-            self.pairs.rebuild(&self.grains.pos);
+            self.rebuild_pairs();
         }
         self.time = (self.step + 1) as f64 * self.dt;
         self.compute_forces::<true>();
@@ -366,9 +383,11 @@ impl Solver {
         };
         let mut e = 0.0;
         let l = &self.laws;
-        let ij = self.pairs.pair_i().iter().zip(self.pairs.pair_j());
-        for (k, (&i, &j)) in ij.enumerate() {
-            let (i, j) = (i as usize, j as usize);
+        let (pi, pj) = (self.pairs.pair_i(), self.pairs.pair_j());
+        // In (i, j) order: the same sum for any split into parts.
+        for &k in self.pairs.lex() {
+            let k = k as usize;
+            let (i, j) = (pi[k] as usize, pj[k] as usize);
             let d = sub(g.pos[j], g.pos[i]);
             let ov = g.radius[i] + g.radius[j] - dot(d, d).sqrt();
             if ov > 0.0 {
