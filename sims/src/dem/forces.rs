@@ -77,10 +77,11 @@ pub fn chunks_or_empty<T: Send>(
 }
 
 /// Grain–grain pass (the first pass): every grain's force column set to m g (and its
-/// torque to 0), then every listed pair's force and torque added in, part by part
-/// (`cross[s]`, `cross_roll[s]`, the rolling torque on i when `ROLL`, for the cross pairs
-/// of the list's cross buffer); `history[k]` is pair k's tangential spring (read and
-/// updated when `TANG`).
+/// torque to 0), then every listed pair's force and torque added in, part by part; a
+/// cross pair's results for its i go to its slot s of the list's cross buffer instead
+/// (`cross_out[s]`, and `cross_roll[s]`, the rolling torque on i, when `ROLL`), for
+/// [`gather`] to add. `history[k]` is pair k's tangential spring (read and updated when
+/// `TANG`).
 #[allow(clippy::too_many_arguments)]
 pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
     g: &mut Grains,

@@ -340,3 +340,125 @@ impl PairList {
         self.builds += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn points(n: usize, seed: u64, jitter: f64) -> Vec<V3> {
+        let mut s = seed;
+        let mut r = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|k| {
+                let c = [(k % 7) as f64, ((k / 7) % 7) as f64, (k / 49) as f64];
+                [
+                    c[0] + jitter * r(),
+                    c[1] + jitter * r(),
+                    c[2] + jitter * r(),
+                ]
+            })
+            .collect()
+    }
+
+    /// The pairs i < j within the cutoff, by brute force, in (i, j) order.
+    fn brute(pos: &[V3], cutoff: f64) -> Vec<(u32, u32)> {
+        let mut v = Vec::new();
+        for i in 0..pos.len() {
+            for j in i + 1..pos.len() {
+                let d: f64 = (0..3).map(|c| (pos[j][c] - pos[i][c]).powi(2)).sum();
+                if d < cutoff * cutoff {
+                    v.push((i as u32, j as u32));
+                }
+            }
+        }
+        v
+    }
+
+    /// The grouped layout in 1, 3 and 4 parts lists the brute-force pairs; `lex` gives
+    /// them in (i, j) order; group q holds the pairs whose j is in part q, in (i, j)
+    /// order, its cross pairs (i in a lower part) first; the cross-out lists name every
+    /// cross pair once, under the part of its i, in (i, j) order; and the springs of the
+    /// pairs a rebuild in another number of parts keeps follow their (i, j).
+    #[test]
+    fn grouped_layout_and_springs_follow_the_pairs() {
+        let (n, r_max, skin) = (245, 0.55, 0.3);
+        let mut list = PairList::new(r_max, skin, true);
+        let mut pos = points(n, 3, 0.3);
+        list.rebuild(&pos);
+        for parts in [3, 1, 4] {
+            // Springs named by their pair, then a rebuild at moved positions.
+            let (pi, pj) = (list.pair_i.clone(), list.pair_j.clone());
+            for (k, h) in list.history.iter_mut().enumerate() {
+                *h = [pi[k] as f64, pj[k] as f64, 1.0];
+            }
+            let old: Vec<(u32, u32)> = list
+                .lex
+                .iter()
+                .map(|&k| (pi[k as usize], pj[k as usize]))
+                .collect();
+            pos = points(n, 7 + parts as u64, 0.3);
+            list.set_parts(parts);
+            list.rebuild(&pos);
+            assert_eq!(list.parts(), parts);
+            let want = brute(&pos, list.cutoff);
+            let lex: Vec<(u32, u32)> = list
+                .lex
+                .iter()
+                .map(|&k| (list.pair_i[k as usize], list.pair_j[k as usize]))
+                .collect();
+            assert_eq!(lex, want, "{parts} parts");
+            let (b, g, cb) = (&list.bounds, &list.groups, &list.cross_base);
+            assert!(b[0] == 0 && b[parts] as usize == n && g[parts] as usize == want.len());
+            let part = |x: u32| (0..parts).find(|&q| b[q] <= x && x < b[q + 1]).unwrap();
+            let mut outs = Vec::new();
+            for q in 0..parts {
+                let grp: Vec<(u32, u32)> = (g[q]..g[q + 1])
+                    .map(|k| (list.pair_i[k as usize], list.pair_j[k as usize]))
+                    .collect();
+                assert!(grp.windows(2).all(|w| w[0] < w[1]));
+                assert!(grp.iter().all(|&(_, j)| part(j) == q));
+                let nc = (cb[q + 1] - cb[q]) as usize;
+                assert!(grp[..nc].iter().all(|&(i, _)| part(i) < q));
+                assert!(grp[nc..].iter().all(|&(i, _)| part(i) == q));
+                for (m, &(i, j)) in grp[..nc].iter().enumerate() {
+                    outs.push((i, j, cb[q] + m as u32));
+                }
+            }
+            outs.sort();
+            let listed: Vec<(u32, u32, u32)> = (0..list.out_buf.len())
+                .map(|e| {
+                    let s = list.out_buf[e];
+                    let (i, j) = outs.iter().find(|o| o.2 == s).map(|o| (o.0, o.1)).unwrap();
+                    assert_eq!(list.out_i[e], i);
+                    (i, j, s)
+                })
+                .collect();
+            assert_eq!(listed, outs, "cross-out lists in (i, j) order");
+            for p in 0..parts {
+                let (a, e) = (list.out_start[p] as usize, list.out_start[p + 1] as usize);
+                assert!(list.out_i[a..e].iter().all(|&i| part(i) == p));
+            }
+            assert!(parts == 1 || !outs.is_empty());
+            for (k, h) in list.history.iter().enumerate() {
+                let key = (list.pair_i[k], list.pair_j[k]);
+                let kept = old.binary_search(&key).is_ok();
+                let expect = if kept {
+                    [key.0 as f64, key.1 as f64, 1.0]
+                } else {
+                    [0.0; 3]
+                };
+                assert_eq!(*h, expect, "{key:?}");
+            }
+            assert!(list.history.iter().any(|h| h[2] == 1.0));
+            assert!(list.history.iter().any(|h| h[2] == 0.0));
+            // In (i, j) order, springs do not depend on the parts.
+            let h = list.springs_in_order();
+            assert!(list.set_springs_in_order(&h) && !list.set_springs_in_order(&h[1..]));
+        }
+    }
+}
