@@ -20,14 +20,17 @@ fn preset(name: &str) -> DemScene {
 
 /// Ignored by default (minutes of CPU, over what a CI test may take). Run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
-/// Known state (2026-12-14, d = 0.6 mm, seed 1, centres levelled at h_i − R/2): with the wall
-/// at I = 2e-3 the run completes (1,333,146 steps, t_f = 0.721 s, 1,500 grains, zero escapes)
-/// with h_f/r_i = 0.557, (r_f − r_i)/r_i = 0.318 and α_r = 27.9°: it passes. With the faster
-/// walls the preset had before, it did not: at I = 2e-2, α_r = 39.7° (h_f/r_i 0.561, a steep
-/// shoulder under the flat top, the scarp of an active wedge the wall outran); at I = 5e-3,
-/// 33.9°. Finer grains at I = 2e-2 (d = 0.4 mm, stiffnesses scaled by (0.4/0.32)², 5,243
-/// grains) gave 33.3°, with a lower flank at 25.5°: finer grains narrow the shoulder, a
-/// slower wall removes most of it.
+///
+/// Known state (2026-12-14, session 6): it **fails on α_r**. d = 0.6 mm, seed 1, stiffness
+/// ∝ d (the paper's κ = k_n/(P d)), I = 2e-3: complete after 1,000,888 steps (t_f = 0.741 s,
+/// 1,509 grains, zero escapes), h_f/r_i = 0.541 and runout 0.311 pass, α_r = 35.1° on the
+/// half-bulk solid-fraction surface does not (the paper: 24.5 ± 1°). The pass recorded
+/// before (27.9°, stiffness ∝ d², tops per bin) was the tops' aliasing: shifting the bins of
+/// that same deposit by d/4 and d/2 read 30.0° and 49°, and its solid-fraction surface reads
+/// 36.6°. Measured on the solid-fraction surface: I = 2e-3 gives 35.1–35.4° in three runs
+/// and 35.4° with finer grains (d = 0.45 mm, 3,600 grains), I = 1e-3 (the paper's) 31.3°:
+/// the slope depends on the wall speed here, not on the grain size. See the README's DEM
+/// section for the rest of the evidence.
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {

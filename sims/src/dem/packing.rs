@@ -264,8 +264,9 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
     })
 }
 
-/// Bump when the pluviation or the file layout changes.
-const CACHE_FORMAT: u32 = 3;
+/// Bump when the pluviation's bits or the file layout change (4: the DEM forces' summation
+/// order changed with the direct scatter of 2026-12-14).
+const CACHE_FORMAT: u32 = 4;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
