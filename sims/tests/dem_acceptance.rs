@@ -28,9 +28,9 @@ fn preset(name: &str) -> DemScene {
 /// before (27.9°, stiffness ∝ d², tops per bin) was the tops' aliasing: shifting the bins of
 /// that same deposit by d/4 and d/2 read 30.0° and 49°, and its solid-fraction surface reads
 /// 36.6°. Measured on the solid-fraction surface: I = 2e-3 gives 35.1–35.4° in three runs
-/// and 35.4° with finer grains (d = 0.45 mm, 3,600 grains), I = 1e-3 (the paper's) 31.3°:
-/// the slope depends on the wall speed here, not on the grain size. See the README's DEM
-/// section for the rest of the evidence.
+/// and 35.4° with finer grains (d = 0.45 mm, 3,600 grains), I = 1e-3 (the paper's) 31.3°,
+/// I = 5e-4 25.1° (h_f/r_i 0.530: that passes, after 3.6 M steps): the slope depends on
+/// the wall speed here, not on the grain size. See the README's DEM section.
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {
