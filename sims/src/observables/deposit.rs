@@ -67,7 +67,7 @@ pub enum DepositError {
     #[error("the deposit profile is empty: no bin is at least half a spacing thick and a quarter covered")]
     Empty,
     #[error(
-        "only {found} surface points (profile bins, or volume samples for SPH) between {lo}·h_f and {hi}·h_f \
+        "only {found} surface points (profile bins, or the samples of surface.csv) between {lo}·h_f and {hi}·h_f \
          inside the toe (need 3 to fit a repose angle); use finer bins or a finer resolution"
     )]
     TooFewSurfaceBins { found: usize, lo: f64, hi: f64 },
