@@ -10,7 +10,8 @@ macro_rules! preset {
     };
 }
 
-/// Small scenes with the paper's physics that each finish in about a minute on 2 cores.
+/// Small scenes with the paper's physics that each finish in seconds to about two minutes on
+/// 2 cores (README, *Cost of the presets*).
 pub fn quick() -> &'static [(&'static str, &'static str)] {
     &[
         preset!("quick-sph-a0.55"),
