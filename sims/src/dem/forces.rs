@@ -595,12 +595,7 @@ mod tests {
     use crate::dem::solver::Solver;
     use crate::walls::Motion;
 
-    fn rng(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
+    use crate::dem::rng::lcg_symmetric as rng;
 
     /// 6 × 6 × 8 grains of diameter ~1 mm on a jittered lattice 0.97 mm apart (every
     /// neighbour overlaps), the bottom layer on the floor, the outer ones pressed into a

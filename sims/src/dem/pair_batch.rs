@@ -380,12 +380,7 @@ mod tests {
     };
     use crate::dem::vec3::{cross, norm2};
 
-    fn rng(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
+    use crate::dem::rng::lcg_symmetric as rng;
 
     /// Every vector width gives, lane by lane, the bits of the scalar `PairLaw::evaluate`
     /// (itself tested against `ContactLaw::evaluate`), in stick, slip, fresh contacts

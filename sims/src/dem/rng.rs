@@ -33,6 +33,16 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Test inputs: a 64-bit LCG (Knuth's MMIX constants) mapped to [−1, 1), shared by the
+/// solver's tests so their random contacts come from one stream.
+#[cfg(test)]
+pub(crate) fn lcg_symmetric(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

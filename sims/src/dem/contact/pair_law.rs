@@ -145,13 +145,7 @@ mod tests {
     use super::super::{ContactKinematics, NormalModel};
     use super::*;
 
-    /// Deterministic pseudo-random numbers in [−1, 1).
-    fn rng(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
+    use crate::dem::rng::lcg_symmetric as rng;
 
     fn unit(s: &mut u64) -> V3 {
         let v = [rng(s), rng(s), rng(s)];
