@@ -158,14 +158,15 @@ pub fn read_frame(path: &Path) -> Result<Frame, ReportError> {
                     frame.layer_v = v;
                 }
             }
-            "plastic_strain" | "radius" => {
+            "plastic_strain" => {
                 let v: Vec<f64> = numbers(body, path, name)?;
                 expect(1, v.len())?;
-                if name == "radius" {
-                    frame.radius = Some(v);
-                } else {
-                    frame.plastic_strain = Some(v);
-                }
+                frame.plastic_strain = Some(v);
+            }
+            "radius" => {
+                let v: Vec<f64> = numbers(body, path, name)?;
+                expect(1, v.len())?;
+                frame.radius = Some(v);
             }
             _ => {}
         }

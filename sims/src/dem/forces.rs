@@ -591,7 +591,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dem::contact::{DampingModel, NormalModel, RollingModel, TangentialModel};
+    use crate::dem::contact::RollingModel;
     use crate::dem::solver::Solver;
     use crate::walls::Motion;
 
@@ -630,22 +630,11 @@ mod tests {
     }
 
     fn law(rolling: bool) -> ContactLaw {
-        ContactLaw {
-            normal: NormalModel::Linear { k_n: 1.45e4 },
-            damping: DampingModel::Viscous {
-                beta_n: 0.0912,
-                tangential_fraction: 0.5,
-            },
-            tangential: TangentialModel::LinearHistory {
-                k_s: 1.2e4,
-                mu: 0.445,
-            },
-            rolling: if rolling {
-                RollingModel::ConstantTorque { mu_r: 0.1 }
-            } else {
-                RollingModel::None
-            },
-        }
+        crate::dem::contact::test_paper_law(if rolling {
+            RollingModel::ConstantTorque { mu_r: 0.1 }
+        } else {
+            RollingModel::None
+        })
     }
 
     /// The forces and torques of a first evaluation (all springs zero), by an independent

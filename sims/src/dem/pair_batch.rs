@@ -375,9 +375,7 @@ unsafe fn pair_chunk_in<const CROSS: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dem::contact::{
-        ContactLaw, DampingModel, NormalModel, RollingModel, TangentialModel,
-    };
+    use crate::dem::contact::RollingModel;
     use crate::dem::vec3::{cross, norm2};
 
     use crate::dem::rng::lcg_symmetric as rng;
@@ -387,18 +385,7 @@ mod tests {
     /// (zero spring) and tension (F_n < 0).
     #[test]
     fn batch_lanes_match_the_scalar_law_on_every_isa() {
-        let law = ContactLaw {
-            normal: NormalModel::Linear { k_n: 1.45e4 },
-            damping: DampingModel::Viscous {
-                beta_n: 0.0912,
-                tangential_fraction: 0.5,
-            },
-            tangential: TangentialModel::LinearHistory {
-                k_s: 1.2e4,
-                mu: 0.445,
-            },
-            rolling: RollingModel::None,
-        };
+        let law = crate::dem::contact::test_paper_law(RollingModel::None);
         let (dt, m_eff) = (1.6e-7, 2.27e-8);
         let p = PairLaw::new(&law, dt, Some(m_eff));
         let eta = p.eta.unwrap();

@@ -94,13 +94,22 @@ impl Deposit {
     /// ([`volume_repose`]) on the surface of [`repose_surface`] (the tops of `profile` where
     /// there is none).
     pub fn from_view(view: &ParticleView<'_>, profile: &Profile) -> Result<Deposit, DepositError> {
-        let Some((surface, kind)) = repose_surface(view, profile) else {
+        Deposit::from_surface(profile, repose_surface(view, profile).as_ref())
+    }
+
+    /// [`Deposit::from_view`] given its [`repose_surface`] (for a caller that also writes the
+    /// surface, so that it is computed once): α_r on `surface`, else on the tops of `profile`.
+    pub fn from_surface(
+        profile: &Profile,
+        surface: Option<&(VolumeSurface, ReposeSurface)>,
+    ) -> Result<Deposit, DepositError> {
+        let Some((surface, kind)) = surface else {
             return Deposit::from_profile(profile);
         };
         // h_f and r_f do not need the tops' repose fit.
         let r_f_m = toe(profile).ok_or(DepositError::Empty)?;
         let h_f_m = centre_height(profile);
-        let fit = volume_repose(&surface, h_f_m, r_f_m, profile.spacing_m).map_err(|found| {
+        let fit = volume_repose(surface, h_f_m, r_f_m, profile.spacing_m).map_err(|found| {
             DepositError::TooFewSurfaceBins {
                 found,
                 lo: REPOSE_WINDOW.0,
@@ -114,7 +123,7 @@ impl Deposit {
             repose_fit_residual_m: fit.residual_m,
             window: fit.window,
             fit_bins: fit.samples,
-            repose_surface: kind,
+            repose_surface: *kind,
         })
     }
 

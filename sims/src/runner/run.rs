@@ -600,10 +600,11 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let profile = deposit_profile(&view, r_i, view.spacing_m);
         self.dir.write_profile(&profile)?;
         self.dir.write_history(&self.rows)?;
-        if let Some((surface, _)) = repose_surface(&view, &profile) {
-            self.dir.write_surface(&surface, r_i)?;
+        let surface = repose_surface(&view, &profile);
+        if let Some((s, _)) = &surface {
+            self.dir.write_surface(s, r_i)?;
         }
-        let deposit = Deposit::from_view(&view, &profile)?;
+        let deposit = Deposit::from_surface(&profile, surface.as_ref())?;
         let e_pf = sim.energies().potential_j;
         let nondeformed = nondeformed_radius(&view, &PAPER_STRAIN_THRESHOLDS).map(|radii| {
             radii

@@ -179,6 +179,24 @@ pub fn tangential_torque(r: f64, n: V3, f_t: V3) -> V3 {
     scale(cross(n, f_t), r)
 }
 
+/// The paper's a = 0.55 grain law (Table 1 stiffnesses, β_n = 0.0912 for e = 0.75, μ =
+/// tan 24°) with `rolling`: the fixture of the solver's kernel tests.
+#[cfg(test)]
+pub(crate) fn test_paper_law(rolling: RollingModel) -> ContactLaw {
+    ContactLaw {
+        normal: NormalModel::Linear { k_n: 1.45e4 },
+        damping: DampingModel::Viscous {
+            beta_n: 0.0912,
+            tangential_fraction: 0.5,
+        },
+        tangential: TangentialModel::LinearHistory {
+            k_s: 1.2e4,
+            mu: 0.445,
+        },
+        rolling,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
