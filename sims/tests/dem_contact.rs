@@ -141,6 +141,59 @@ fn incline_slides_iff_tan_theta_exceeds_mu() {
     }
 }
 
+/// The §2.2.2 rotational resistance (ω ← f ω after every step) is viscous, not static: a
+/// sphere on a slope below its friction angle does not stop but rolls on, without slip, at
+/// a terminal speed proportional to the time step. Steady rolling needs the floor's
+/// tangential force F = m g sin θ; its torque F r raises ω by Δt F r / I per step, which
+/// the factor takes back: ω_end = f (ω_end + Δt F r/I), and the drift uses the mid-step
+/// ω_mid = ω_end + ½Δt F r/I, so with I = m r²·2/5
+///   v = ω_mid r = (5/2) g sin θ Δt (1 + f) / (2 (1 − f)).
+/// This is why a deposit of the paper's grains creeps (the stop rule's E_P test).
+#[test]
+fn angular_velocity_factor_lets_a_sphere_creep_down_a_slope_at_a_speed_set_by_dt() {
+    let d = 1e-3;
+    let th = 10f64.to_radians(); // below the 24° friction angle: no slip
+    let g = 9.81;
+    let f = 0.95;
+    let run = |dt_factor: f64| {
+        let s = scene(
+            d,
+            0.05,
+            1.0,
+            &format!(
+                "[effects]\nrotational_resistance = {{ model = \"angular_velocity_factor\", factor = {f} }}\n[numerics]\ndt_factor = {dt_factor}\n"
+            ),
+        );
+        let k = s.contact.floor.k_n_n_per_m;
+        let m = 2650.0 * std::f64::consts::PI / 6.0 * d * d * d;
+        let z0 = 0.5 * d - m * g * th.cos() / k;
+        let mut sim = sim(&s, vec![[0.0, 0.0, z0]], d);
+        sim.set_gravity([g * th.sin(), 0.0, -g * th.cos()]);
+        let dt = sim.progress().dt_s;
+        // The speed settles within a few hundred steps (ω relaxes in 1/(1 − f) = 20 steps).
+        for _ in 0..20_000 {
+            sim.step().unwrap();
+        }
+        let v = sim.view();
+        let w = v.extra.iter().find(|e| e.name == "angular_velocity");
+        assert!(w.is_some(), "rotation is on");
+        (v.velocity[0][0], dt)
+    };
+    let mut speeds = Vec::new();
+    for dt_factor in [0.1, 0.05] {
+        let (v, dt) = run(dt_factor);
+        let expect = 2.5 * g * th.sin() * dt * (1.0 + f) / (2.0 * (1.0 - f));
+        assert!(
+            (v / expect - 1.0).abs() < 0.01,
+            "dt = {dt:e}: v = {v:e}, expected {expect:e}"
+        );
+        speeds.push((v, dt));
+    }
+    // Half the time step, half the creep.
+    let (ratio_v, ratio_dt) = (speeds[0].0 / speeds[1].0, speeds[0].1 / speeds[1].1);
+    assert!((ratio_v / ratio_dt - 1.0).abs() < 0.01);
+}
+
 /// Effects that are off are not built: no rotation column, no layer tags, no energy ledger;
 /// when on, layer tags follow floor(z / (h_i / n_h)) and floor(ρ / (r_i / n_v)).
 #[test]

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use super::cadence::Cadence;
 use super::progress::Reporter;
-use super::stop::{StopReason, StopRule};
+use super::stop::{Hold, StopReason, StopRule};
 use crate::observables::{
     d_over_cbrt_v, deposit_profile, dissipated_energy_ratio, h_center, h_wall, nondeformed_radius,
     repose_surface, Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
@@ -373,6 +373,11 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             let mut r = CheckpointReader::open(bytes, self.scene_hash).map_err(err)?;
             e_pi = self.load_runner(&mut r, &mut c).map_err(err)?;
             sim.load_state(&mut r).map_err(err)?;
+            // The stop rule's hold came after the solver's state from 2026-12-14 on; a
+            // checkpoint without it resumes with no hold in progress.
+            if r.remaining() != 0 {
+                self.load_hold(&mut r).map_err(err)?;
+            }
             if r.remaining() != 0 {
                 return Err(err(CheckpointError::Truncated(format!(
                     "{} bytes left unread",
@@ -423,10 +428,13 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 self.probe(&sim);
             }
             // Contact first: while the wall touches the soil the energies are not needed.
-            let stop = if p.step % check_every == 0 && !sim.wall_in_contact() {
-                self.rule.check(&p, &sim.energies(), false, e_pi)
-            } else {
+            let stop = if p.step % check_every != 0 {
                 self.rule.limit_reached(&p)
+            } else if sim.wall_in_contact() {
+                self.rule.wall_in_contact();
+                self.rule.limit_reached(&p)
+            } else {
+                self.rule.check(&p, &sim.energies(), false, e_pi)
             };
             if let Some(reason) = stop {
                 break (reason, top);
@@ -520,6 +528,15 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         w.array(&self.dir.frame_times());
         w.array(self.scene_name.as_bytes());
         sim.save_state(&mut w);
+        w.section("stop hold");
+        let hold = self.rule.hold();
+        w.value(hold.is_some());
+        let h = hold.unwrap_or(Hold {
+            since_s: 0.0,
+            potential_j: 0.0,
+        });
+        w.value(h.since_s);
+        w.value(h.potential_j);
         let step = sim.progress().step;
         let bytes = w.finish(self.scene_hash, step);
         self.dir
@@ -550,6 +567,18 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let name: Vec<u8> = r.array()?;
         self.scene_name = String::from_utf8_lossy(&name).into_owned();
         Ok(e_pi)
+    }
+
+    /// Read back the stop rule's hold, written after the solver's state.
+    fn load_hold(&mut self, r: &mut CheckpointReader<'_>) -> Result<(), CheckpointError> {
+        r.section("stop hold")?;
+        let held: bool = r.value()?;
+        let hold = Hold {
+            since_s: r.value()?,
+            potential_j: r.value()?,
+        };
+        self.rule.restore_hold(held.then_some(hold));
+        Ok(())
     }
 
     /// Record one history row (and a time-step sample).

@@ -118,6 +118,17 @@ impl Default for WallSpec {
 pub struct StopSpec {
     /// "At rest": kinetic energy below this fraction of the initial potential energy E_Pi.
     pub kinetic_energy_fraction: f64,
+    /// "At rest" also needs the deposit to have stopped creeping: the potential energy it
+    /// released over the hold, extrapolated at that rate over the whole run so far, must be
+    /// at most this fraction of all it has released, E_Pi − E_P. Scale-free, so one value
+    /// serves every method and size. Left out of scene.toml when default, so it does not
+    /// change packing-cache keys or the scene hash of older checkpoints.
+    #[serde(skip_serializing_if = "is_default_creep_fraction")]
+    pub creep_fraction: f64,
+    /// How long the rest conditions must hold before the run stops [s]. Default: the
+    /// column's free-fall time √(2 h_i / g).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hold_time_s: Option<f64>,
     /// Give up (status "failed") after this much simulated time [s], if set.
     pub max_time_s: Option<f64>,
     /// Give up (status "failed") after this many steps, if set.
@@ -128,10 +139,20 @@ impl Default for StopSpec {
     fn default() -> Self {
         Self {
             kinetic_energy_fraction: 1e-6,
+            creep_fraction: DEFAULT_CREEP_FRACTION,
+            hold_time_s: None,
             max_time_s: None,
             max_steps: None,
         }
     }
+}
+
+/// Default `[stop] creep_fraction`: the present creep, kept up for as long again as the
+/// run has lasted, would add at most 5 % to the energy the collapse has released.
+pub const DEFAULT_CREEP_FRACTION: f64 = 0.05;
+
+fn is_default_creep_fraction(x: &f64) -> bool {
+    x.to_bits() == DEFAULT_CREEP_FRACTION.to_bits()
 }
 
 /// `[output]`: what is written and how often.
@@ -224,6 +245,19 @@ pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
             f,
             "a fraction in (0, 1)",
         ));
+    }
+    let f = st.creep_fraction;
+    if !(pos(f) && f <= 1.0) {
+        return Err(FieldError::new(
+            "stop.creep_fraction",
+            f,
+            "a fraction in (0, 1]",
+        ));
+    }
+    if let Some(t) = st.hold_time_s {
+        if !pos(t) {
+            return Err(FieldError::new("stop.hold_time_s", t, "a time > 0 [s]"));
+        }
     }
     if let Some(t) = st.max_time_s {
         if !pos(t) {
