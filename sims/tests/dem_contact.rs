@@ -92,15 +92,31 @@ fn binary_collision_duration() {
     }
 }
 
-/// (x, v_x, t) of a grain released at rest on the floor with gravity tilted by θ.
+/// (x, v_x, t) of a grain released at rest on the floor with gravity tilted by θ, rotation
+/// locked (ω ← 0 after every step). Grain–floor friction 24°.
 fn incline(theta_deg: f64) -> (f64, f64, f64) {
+    let (x, v, t, _) = incline_with(
+        theta_deg,
+        "{ model = \"angular_velocity_factor\", factor = 0.0 }",
+        0.02,
+    );
+    (x, v, t)
+}
+
+/// (x, v_x, t, Δt) as [`incline`], with the scene's `effects.rotational_resistance` given.
+fn incline_with(
+    theta_deg: f64,
+    rotational_resistance: &str,
+    duration_s: f64,
+) -> (f64, f64, f64, f64) {
     let d = 1e-3;
-    // Rotation locked: ω ← 0 after every step. Grain–floor friction 24°.
     let s = scene(
         d,
         0.05,
         1.0,
-        "[effects]\nrotational_resistance = { model = \"angular_velocity_factor\", factor = 0.0 }\n[numerics]\ndt_factor = 0.02\n",
+        &format!(
+            "[effects]\nrotational_resistance = {rotational_resistance}\n[numerics]\ndt_factor = 0.02\n"
+        ),
     );
     let k = s.contact.floor.k_n_n_per_m;
     let m = 2650.0 * std::f64::consts::PI / 6.0 * d * d * d;
@@ -110,13 +126,13 @@ fn incline(theta_deg: f64) -> (f64, f64, f64) {
     let mut sim = sim(&s, vec![[0.0, 0.0, z0]], d);
     sim.set_gravity([g * th.sin(), 0.0, -g * th.cos()]);
     let dt = sim.progress().dt_s;
-    let steps = (0.02 / dt) as usize;
+    let steps = (duration_s / dt) as usize;
     for _ in 0..steps {
         sim.step().unwrap();
     }
     let t = sim.progress().time_s;
     let v = sim.view();
-    (v.position[0][0], v.velocity[0][0], t)
+    (v.position[0][0], v.velocity[0][0], t, dt)
 }
 
 /// A sphere on an inclined floor with rotation locked slides iff tan θ > μ, and when it
@@ -134,6 +150,44 @@ fn incline_slides_iff_tan_theta_exceeds_mu() {
         let (_, v, t) = incline(th);
         let r = th.to_radians();
         let expect = 9.81 * (r.sin() - mu * r.cos()) * t;
+        assert!(
+            (v / expect - 1.0).abs() < 0.02,
+            "θ = {th}: v = {v}, expected {expect}"
+        );
+    }
+}
+
+/// The rolling-friction alternative (a torque μ_r R F_n against ω at each contact, limited
+/// so that it cannot reverse ω within a step). Above tan θ = μ_r a sphere rolls without slip
+/// at a = (5/7) g (sin θ − μ_r cos θ) (translation m a = m g sin θ − F, rotation
+/// (2/5) m R a = F − μ_r N). Below it the limited torque is what stops ω in one step,
+/// −I ω_mid/Δt, evaluated on the mid-step ω_mid; with the closing and the next opening half
+/// kicks that leaves a steady ω_mid = Δt F R / I, i.e. a residual creep
+///   v = (5/2) g sin θ Δt,
+/// proportional to Δt and 2(1 − f)/(1 + f) ≈ 1/19.5 of the angular-velocity factor's at
+/// f = 0.95 (the test below): without an angular spring no torque law is static.
+#[test]
+fn rolling_friction_rolls_a_sphere_above_its_angle_and_nearly_holds_it_below() {
+    let mu_r = 0.1;
+    let rr = format!("{{ model = \"rolling_friction\", coefficient = {mu_r} }}");
+    let crit = f64::atan(mu_r).to_degrees();
+    let th = (crit - 1.5).to_radians();
+    let mut creep = Vec::new();
+    for duration_s in [0.01, 0.02] {
+        let (x, v, t, dt) = incline_with(th.to_degrees(), &rr, duration_s);
+        let expect = 2.5 * 9.81 * th.sin() * dt;
+        assert!(
+            (v / expect - 1.0).abs() < 0.01,
+            "θ = {th}: creep v = {v:e}, expected {expect:e}"
+        );
+        creep.push((x, t));
+    }
+    // Steady: twice the time, twice the distance.
+    assert!((creep[1].0 / creep[0].0 - creep[1].1 / creep[0].1).abs() < 0.02);
+    for th in [crit + 2.0, crit + 6.0] {
+        let (_, v, t, _) = incline_with(th, &rr, 0.02);
+        let r = th.to_radians();
+        let expect = 5.0 / 7.0 * 9.81 * (r.sin() - mu_r * r.cos()) * t;
         assert!(
             (v / expect - 1.0).abs() < 0.02,
             "θ = {th}: v = {v}, expected {expect}"

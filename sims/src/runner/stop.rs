@@ -15,7 +15,7 @@ use crate::sim::{Energies, PhysicsError, Progress, Simulation};
 /// The second catches a deposit that is quiet but still collapsing: a DEM column whose only
 /// rolling resistance is the §2.2.2 angular-velocity factor has no static rolling
 /// resistance and creeps at E_k ~ 1e-6 E_Pi while E_P keeps falling (the creep test in
-/// `tests/dem_contact.rs`), whereas an SPH deposit's residual creep is a few % of its
+/// `sims/tests/dem_contact.rs`), whereas an SPH deposit's residual creep is a few % of its
 /// collapse over as long again. Nothing counts before `min_time_s`, so the column at rest at
 /// t = 0 (or a released column not yet moving) is not taken as the final deposit.
 /// `max_time_s` and `max_steps` end a run that never comes to rest (the runner calls that
@@ -56,6 +56,7 @@ impl StopRule {
         )
     }
 
+    /// A rule with no hold in progress.
     pub fn new(
         kinetic_energy_fraction: f64,
         creep_fraction: f64,
