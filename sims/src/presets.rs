@@ -10,8 +10,10 @@ macro_rules! preset {
     };
 }
 
-/// Small scenes with the paper's physics that each finish in seconds to about two minutes on
-/// 2 cores (README, *Cost of the presets*).
+/// Small scenes that each finish in 5 to 100 s on 2 cores (README, *Cost of the presets*):
+/// the paper's physics, except that the DEM ones use rolling friction for the rotational
+/// resistance, since the paper's angular-velocity factor never lets a deposit come to rest
+/// (README, *The DEM deposit creeps*).
 pub fn quick() -> &'static [(&'static str, &'static str)] {
     &[
         preset!("quick-sph-a0.55"),
