@@ -231,6 +231,27 @@ rule!(
     "a fraction in (0, 1)"
 );
 rule!(
+    dem_creep_fraction_in_unit_interval,
+    "quick-dem-a0.55.toml",
+    "stop.creep_fraction=1.5",
+    "1.5",
+    "a fraction in (0, 1]"
+);
+rule!(
+    sph_creep_fraction_positive,
+    "quick-sph-a2.toml",
+    "stop.creep_fraction=0",
+    "0",
+    "a fraction in (0, 1]"
+);
+rule!(
+    sph_hold_time_positive,
+    "quick-sph-a2.toml",
+    "stop.hold_time_s=-0.1",
+    "-0.1",
+    "a time > 0 [s]"
+);
+rule!(
     dem_max_time_positive,
     "quick-dem-a0.55.toml",
     "stop.max_time_s=-3",
