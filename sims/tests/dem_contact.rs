@@ -99,14 +99,17 @@ fn incline(theta_deg: f64) -> (f64, f64, f64) {
         theta_deg,
         "{ model = \"angular_velocity_factor\", factor = 0.0 }",
         0.02,
+        0.02,
     );
     (x, v, t)
 }
 
-/// (x, v_x, t, Δt) as [`incline`], with the scene's `effects.rotational_resistance` given.
+/// (x, v_x, t, Δt) as [`incline`], with the scene's `effects.rotational_resistance` and
+/// `numerics.dt_factor` given, after `duration_s`.
 fn incline_with(
     theta_deg: f64,
     rotational_resistance: &str,
+    dt_factor: f64,
     duration_s: f64,
 ) -> (f64, f64, f64, f64) {
     let d = 1e-3;
@@ -115,7 +118,7 @@ fn incline_with(
         0.05,
         1.0,
         &format!(
-            "[effects]\nrotational_resistance = {rotational_resistance}\n[numerics]\ndt_factor = 0.02\n"
+            "[effects]\nrotational_resistance = {rotational_resistance}\n[numerics]\ndt_factor = {dt_factor}\n"
         ),
     );
     let k = s.contact.floor.k_n_n_per_m;
@@ -174,7 +177,7 @@ fn rolling_friction_rolls_a_sphere_above_its_angle_and_nearly_holds_it_below() {
     let th = (crit - 1.5).to_radians();
     let mut creep = Vec::new();
     for duration_s in [0.01, 0.02] {
-        let (x, v, t, dt) = incline_with(th.to_degrees(), &rr, duration_s);
+        let (x, v, t, dt) = incline_with(th.to_degrees(), &rr, 0.02, duration_s);
         let expect = 2.5 * 9.81 * th.sin() * dt;
         assert!(
             (v / expect - 1.0).abs() < 0.01,
@@ -185,7 +188,7 @@ fn rolling_friction_rolls_a_sphere_above_its_angle_and_nearly_holds_it_below() {
     // Steady: twice the time, twice the distance.
     assert!((creep[1].0 / creep[0].0 - creep[1].1 / creep[0].1).abs() < 0.02);
     for th in [crit + 2.0, crit + 6.0] {
-        let (_, v, t, _) = incline_with(th, &rr, 0.02);
+        let (_, v, t, _) = incline_with(th, &rr, 0.02, 0.02);
         let r = th.to_radians();
         let expect = 5.0 / 7.0 * 9.81 * (r.sin() - mu_r * r.cos()) * t;
         assert!(
@@ -202,36 +205,18 @@ fn rolling_friction_rolls_a_sphere_above_its_angle_and_nearly_holds_it_below() {
 /// the factor takes back: ω_end = f (ω_end + Δt F r/I), and the drift uses the mid-step
 /// ω_mid = ω_end + ½Δt F r/I, so with I = m r²·2/5
 ///   v = ω_mid r = (5/2) g sin θ Δt (1 + f) / (2 (1 − f)).
-/// This is why a deposit of the paper's grains creeps (the stop rule's E_P test).
+/// This is why a deposit of the paper's grains creeps (the stop rule's creep test).
 #[test]
 fn angular_velocity_factor_lets_a_sphere_creep_down_a_slope_at_a_speed_set_by_dt() {
-    let d = 1e-3;
     let th = 10f64.to_radians(); // below the 24° friction angle: no slip
     let g = 9.81;
     let f = 0.95;
+    let rr = format!("{{ model = \"angular_velocity_factor\", factor = {f} }}");
+    // The speed settles within a few hundred steps (ω relaxes in 1/(1 − f) = 20 steps);
+    // 0.02 s is ~10⁴ steps.
     let run = |dt_factor: f64| {
-        let s = scene(
-            d,
-            0.05,
-            1.0,
-            &format!(
-                "[effects]\nrotational_resistance = {{ model = \"angular_velocity_factor\", factor = {f} }}\n[numerics]\ndt_factor = {dt_factor}\n"
-            ),
-        );
-        let k = s.contact.floor.k_n_n_per_m;
-        let m = 2650.0 * std::f64::consts::PI / 6.0 * d * d * d;
-        let z0 = 0.5 * d - m * g * th.cos() / k;
-        let mut sim = sim(&s, vec![[0.0, 0.0, z0]], d);
-        sim.set_gravity([g * th.sin(), 0.0, -g * th.cos()]);
-        let dt = sim.progress().dt_s;
-        // The speed settles within a few hundred steps (ω relaxes in 1/(1 − f) = 20 steps).
-        for _ in 0..20_000 {
-            sim.step().unwrap();
-        }
-        let v = sim.view();
-        let w = v.extra.iter().find(|e| e.name == "angular_velocity");
-        assert!(w.is_some(), "rotation is on");
-        (v.velocity[0][0], dt)
+        let (_, v, _, dt) = incline_with(th.to_degrees(), &rr, dt_factor, 0.02);
+        (v, dt)
     };
     let mut speeds = Vec::new();
     for dt_factor in [0.1, 0.05] {
