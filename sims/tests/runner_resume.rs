@@ -104,6 +104,22 @@ fn an_interrupted_toy_run_resumes_to_the_same_bytes() {
     assert_same_files(&a, &c);
 }
 
+/// A run interrupted while its rest conditions are being held (the last step before its stop)
+/// resumes with that hold, which the checkpoint carries: it stops at the same step as an
+/// uninterrupted run, not a whole hold time later.
+#[test]
+fn a_run_interrupted_during_its_rest_hold_stops_at_the_same_step() {
+    let scene = toy_scene();
+    let a = temp_dir("resume-hold-a");
+    let done = run_scene(&scene, ToySim::new, &a, &opts(1, None)).unwrap();
+    let b = temp_dir("resume-hold-b");
+    let e = interrupted(&scene, ToySim::new, &b, 1, done.steps - 1);
+    assert!(matches!(e, RunError::Interrupted { .. }), "{e}");
+    let resumed = resume_scene(&scene, ToySim::new, &b, &opts(1, None)).unwrap();
+    assert_eq!(resumed.steps, done.steps);
+    assert_same_files(&a, &b);
+}
+
 #[test]
 fn the_wall_clock_interval_writes_checkpoints_that_change_nothing() {
     let mut scene = toy_scene();
