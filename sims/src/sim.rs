@@ -95,6 +95,9 @@ pub struct SetupOptions {
     /// Where DEM caches settled packings (keyed by a hash of what they depend on);
     /// `None`: the platform cache (`$TALUS_CACHE`, else `target/talus-cache`).
     pub cache_dir: Option<std::path::PathBuf>,
+    /// The run directory, where DEM keeps its own copy of the settled packing, so that
+    /// `talus run --resume` never pours again, whatever the cache holds (`None`: no copy).
+    pub run_dir: Option<std::path::PathBuf>,
 }
 
 /// `talus bench sph|dem` options.

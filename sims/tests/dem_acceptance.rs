@@ -35,6 +35,7 @@ fn quick_dem_a055_deposit() {
     let s = preset("quick-dem-a0.55.toml");
     let t0 = std::time::Instant::now();
     let opts = SetupOptions {
+        run_dir: None,
         cache_dir: Some(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("talus-cache")),
     };
     let mut sim = DemSimulation::new(&s, &opts).unwrap();

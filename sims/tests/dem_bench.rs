@@ -50,6 +50,17 @@ fn bench_column_bits(
     steps: usize,
     chunks: Option<Chunks>,
 ) -> (Vec<u64>, u64) {
+    bench_column_bits_with(scene, path, steps, chunks, false)
+}
+
+/// [`bench_column_bits`], with the scalar pair kernel when `scalar`.
+fn bench_column_bits_with(
+    scene: &talus_sims::dem::DemScene,
+    path: &std::path::Path,
+    steps: usize,
+    chunks: Option<Chunks>,
+    scalar: bool,
+) -> (Vec<u64>, u64) {
     use talus_sims::dem::packing::Packing;
     use talus_sims::dem::DemSimulation;
     use talus_sims::sim::Simulation;
@@ -62,6 +73,9 @@ fn bench_column_bits(
     };
     let mut sim = DemSimulation::from_packing(scene, packing).unwrap();
     sim.set_chunks(chunks);
+    if scalar {
+        sim.use_scalar_pair_kernel();
+    }
     for _ in 0..steps {
         sim.step().unwrap();
     }
@@ -108,6 +122,39 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
     assert!(one.iter().any(|&b| f64::from_bits(b) != 0.0 && b != one[0]));
     assert!(one == run(2), "2 threads differ from 1");
     assert!(one == run(4), "4 threads differ from 1");
+}
+
+/// The vectorised pair pass (`pair_batch`) gives the scalar kernel's bits in a whole run,
+/// scatter and cross pairs included: the paper's law and the same with rolling friction
+/// (μ_r = 0.1, whose torques the batch also forms), on 2 threads in 3 parts, 200 steps.
+#[test]
+fn vectorised_pair_pass_gives_the_scalar_bits_with_and_without_rolling() {
+    use talus_sims::dem::RotationalResistance;
+    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
+        eprintln!("skipped: LAMMPS data file not found");
+        return;
+    };
+    let mut rolling = talus_sims::dem::bench::bench_scene(0.55).unwrap();
+    rolling.effects.rotational_resistance =
+        RotationalResistance::RollingFriction { coefficient: 0.1 };
+    for s in [talus_sims::dem::bench::bench_scene(0.55).unwrap(), rolling] {
+        let run = |scalar: bool| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .unwrap()
+                .install(|| {
+                    let c = Some(Chunks::fixed(77).with_parts(3));
+                    bench_column_bits_with(&s, &path, 200, c, scalar).0
+                })
+        };
+        let batched = run(false);
+        assert!(
+            batched == run(true),
+            "{:?}",
+            s.effects.rotational_resistance
+        );
+    }
 }
 
 /// The sums do not depend on where the parallel passes cut their work: on 2 threads, 3

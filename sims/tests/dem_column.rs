@@ -177,8 +177,9 @@ fn hard_cases_are_stable() {
 
 use talus_sims::dem::DemScene;
 
-/// Pluviation: the same seed gives the same packing, the second setup reads the cache, and
-/// the settled interior porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).
+/// Pluviation: the same seed gives the same packing, the second setup reads the cache (and
+/// a third, with an empty cache, the run directory's copy), and the settled interior
+/// porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).
 #[test]
 fn pluviated_column_porosity_and_cache() {
     let d = 1e-3;
@@ -191,10 +192,19 @@ fn pluviated_column_porosity_and_cache() {
         "[packing]\nfriction_deg = 6.0\nsettle_ke_fraction = 1e-4\nmax_settle_time_s = 0.3\n[numerics]\ndt_factor = 0.1\n",
     );
     let dir = std::env::temp_dir().join(format!("talus-dem-test-{}", std::process::id()));
+    let run = dir.join("run");
     let opts = SetupOptions {
         cache_dir: Some(dir.clone()),
+        run_dir: None,
     };
-    let a = DemSimulation::new(&s, &opts).unwrap();
+    let a = DemSimulation::new(
+        &s,
+        &SetupOptions {
+            run_dir: Some(run.clone()),
+            ..opts.clone()
+        },
+    )
+    .unwrap();
     let r = *a.packing_report();
     assert!(!r.from_cache);
     // The packing's porosity (the void fraction sampled in the interior, what the paper's
@@ -205,6 +215,20 @@ fn pluviated_column_porosity_and_cache() {
     let b = DemSimulation::new(&s, &opts).unwrap();
     assert!(b.packing_report().from_cache);
     assert_eq!(a.view().position, b.view().position);
+    // A resumed run in another working directory (another, empty cache) takes the run
+    // directory's copy instead of pouring again.
+    let empty = dir.join("empty-cache");
+    let c = DemSimulation::new(
+        &s,
+        &SetupOptions {
+            cache_dir: Some(empty.clone()),
+            run_dir: Some(run),
+        },
+    )
+    .unwrap();
+    assert!(c.packing_report().from_cache);
+    assert_eq!(a.view().position, c.view().position);
+    assert!(!empty.exists(), "poured again");
     std::fs::remove_dir_all(dir).ok();
     eprintln!("pluviated column: {r:?}");
     // Levelled at h_i (centres ≤ h_i − R/2, packing.rs): no grain top above h_i + R/2, and the

@@ -124,7 +124,10 @@ fn dispatch(
     opts: &RunOptions,
     resume: bool,
 ) -> Result<Summary, Box<dyn std::error::Error>> {
-    let setup = SetupOptions::default();
+    let setup = SetupOptions {
+        run_dir: Some(out.to_path_buf()),
+        ..Default::default()
+    };
     match (method, resume) {
         (Method::Sph, false) => run_as(source, out, opts, false, |s: &SphScene| {
             SphSimulation::new(s, &setup)

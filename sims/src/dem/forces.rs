@@ -16,7 +16,7 @@
 use super::contact::pair_law::PairLaw;
 use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
 use super::grains::Grains;
-use super::pair_batch::{pair_chunk, Columns, Isa, Sink};
+use super::pair_batch::{pair_chunk, BatchLaw, Columns, CrossOut, Isa, Sink};
 use super::pairs::PairList;
 use super::parts::Disjoint;
 use super::vec3::{add, cross, dot, scale, sub, V3};
@@ -121,7 +121,7 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     } = g;
     let (pos, vel, radius, mass) = (&pos[..], &vel[..], &radius[..], &mass[..]);
     let (omega, inv_mass, inv_i) = (&omega[..], &inv_mass[..], &inv_inertia[..]);
-    let batched = ROT && TANG && !ROLL && ETA;
+    let batched = ROT && TANG && ETA;
     let isa = Isa::detect();
     let (force, torque) = (Disjoint::new(force), Disjoint::new(torque));
     let hist = Disjoint::new(if TANG { hist } else { &mut [] });
@@ -192,39 +192,52 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             torque: t,
         };
         if batched {
-            // The paper's law: the vectorised batches (the same bits as the kernel below).
+            // The paper's law, or it with rolling friction: the vectorised batches (the same
+            // bits as the kernel below).
             let cols = Columns {
                 pos,
                 vel,
                 omega,
                 radius,
+                inv_inertia: inv_i,
+            };
+            let bl = BatchLaw {
+                law,
+                eta: eta_const,
+                dt,
             };
             let (nc, (hc, hn)) = (gmid - glo, h.split_at_mut(gmid - glo));
+            let none = || CrossOut {
+                force: &mut [],
+                roll: &mut [],
+            };
             // SAFETY: the pair indices are < g.len() (checked above), the length of every
-            // column (ROT: the rotation columns exist); every j is in part q, so is every
-            // i past the group's cross pairs; `cr` has a slot per cross pair.
+            // column (ROT: the rotation columns exist, inv_inertia among them); every j is
+            // in part q, so is every i past the group's cross pairs; `cr` (and with ROLL
+            // `rr`) has a slot per cross pair.
             unsafe {
-                pair_chunk::<true>(
+                pair_chunk::<true, ROLL>(
                     isa,
-                    law,
-                    eta_const,
+                    bl,
                     cols,
                     &pi[..nc],
                     &pj[..nc],
                     hc,
                     &mut sink,
-                    cr,
+                    CrossOut {
+                        force: cr,
+                        roll: rr,
+                    },
                 );
-                pair_chunk::<false>(
+                pair_chunk::<false, ROLL>(
                     isa,
-                    law,
-                    eta_const,
+                    bl,
                     cols,
                     &pi[nc..],
                     &pj[nc..],
                     hn,
                     &mut sink,
-                    &mut [],
+                    none(),
                 );
             }
             return;

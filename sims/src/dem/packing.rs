@@ -270,9 +270,12 @@ const CACHE_FORMAT: u32 = 4;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
-/// parts: wall motion, stop, output, energy and layer tags, name).
+/// parts: wall motion, stop, output, energy and layer tags, name; nor the pair list's skin,
+/// which never changes the bits: `sims/tests/dem_bench.rs`, the skin test).
 pub fn cache_key(s: &DemScene) -> String {
     let mut k = s.clone();
+    // A fixed value (the default of before 2026-12-14), so that no key moves with the default.
+    k.numerics.skin_fraction = 0.2;
     k.wall = Default::default();
     k.stop = Default::default();
     k.output = Default::default();
@@ -292,17 +295,35 @@ pub fn cache_dir(given: Option<&Path>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("target/talus-cache"))
 }
 
-/// The cached packing or a fresh pluviation (then stored, when `packing.cache`).
-pub fn settled_column(s: &DemScene, dir: Option<&Path>) -> Result<Packing, SetupError> {
-    if !s.packing.cache {
-        return pluviate(s);
+/// The scene's packing: the run directory's copy (`run_dir/packing-KEY.bin`, written by an
+/// earlier start of the same run), else the cache's (when `packing.cache`), else a fresh
+/// pluviation, then stored in the cache (when `packing.cache`) and in the run directory.
+/// The copy is what lets `talus run --resume` skip the pour from any working directory and
+/// after the cache was cleared; the key in its name ties it to this scene's packing.
+pub fn settled_column(
+    s: &DemScene,
+    dir: Option<&Path>,
+    run_dir: Option<&Path>,
+) -> Result<Packing, SetupError> {
+    let name = format!("dem-packing-{}.bin", cache_key(s));
+    let copy = run_dir.map(|d| d.join(&name));
+    if let Some(c) = copy.as_ref().filter(|c| c.exists()) {
+        return read_cache(c);
     }
-    let path = cache_dir(dir).join(format!("dem-packing-{}.bin", cache_key(s)));
-    if path.exists() {
-        return read_cache(&path);
+    let path = s.packing.cache.then(|| cache_dir(dir).join(&name));
+    let p = match &path {
+        Some(path) if path.exists() => read_cache(path)?,
+        _ => {
+            let p = pluviate(s)?;
+            if let Some(path) = &path {
+                write_cache(path, &p)?;
+            }
+            p
+        }
+    };
+    if let Some(c) = &copy {
+        write_cache(c, &p)?;
     }
-    let p = pluviate(s)?;
-    write_cache(&path, &p)?;
     Ok(p)
 }
 
@@ -366,6 +387,27 @@ fn read_cache(path: &Path) -> Result<Packing, SetupError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The key changes with what the packing depends on, not with the collapse's settings
+    /// or the skin (the packing's bits do not depend on it).
+    #[test]
+    fn cache_key_ignores_the_collapse_and_the_skin() {
+        let s: DemScene = toml::from_str(
+            "[scene]\nmethod = \"dem\"\n[geometry]\naspect_ratio = 0.55\nr_i_m = 5.68e-3\n",
+        )
+        .unwrap();
+        let key = cache_key(&s);
+        let mut t = s.clone();
+        t.numerics.skin_fraction = 0.05;
+        t.stop.kinetic_energy_fraction = 1e-3;
+        t.scene.name = Some("other".into());
+        assert_eq!(cache_key(&t), key);
+        t.material.diameter_m *= 1.01;
+        assert_ne!(cache_key(&t), key);
+        let mut u = s.clone();
+        u.numerics.dt_factor *= 0.5;
+        assert_ne!(cache_key(&u), key);
+    }
 
     /// A simple-cubic lattice of touching spheres has solid fraction π/6 exactly, so its
     /// porosity is 1 − π/6 = 0.4764 (sampling error well below 0.005 at d/8 spacing over

@@ -1,6 +1,6 @@
-//! The pair pass of the paper's grain law (tangential springs with a Coulomb limit, one
-//! dashpot coefficient for every pair, no rolling torque) on batches of touching pairs in
-//! structure-of-arrays form, so that the compiler vectorises the contact arithmetic across
+//! The pair pass of the grain laws with tangential springs, a Coulomb limit and one dashpot
+//! coefficient for every pair (the paper's law; with `ROLL` also the constant rolling
+//! torque of [`PairLaw::evaluate`]) on batches of touching pairs in structure-of-arrays form, so that the compiler vectorises the contact arithmetic across
 //! pairs; where the CPU has AVX2 or AVX-512 the same code is compiled for those as well.
 //!
 //! Each lane does the operations of [`PairLaw::evaluate`] in the same order; its two
@@ -30,6 +30,12 @@ pub struct BatchIn {
     pub ws: [[f64; BATCH]; 3],
     /// Tangential spring before the step.
     pub h: [[f64; BATCH]; 3],
+    /// ω_i − ω_j (read with `ROLL` only).
+    pub w: [[f64; BATCH]; 3],
+    /// R_i R_j / (R_i + R_j) (`ROLL`).
+    pub r_eff: [f64; BATCH],
+    /// 1/I_i + 1/I_j (`ROLL`).
+    pub inv_i: [f64; BATCH],
 }
 
 /// Results of a batch.
@@ -41,6 +47,8 @@ pub struct BatchOut {
     pub nft: [[f64; BATCH]; 3],
     /// Tangential spring after the step.
     pub h: [[f64; BATCH]; 3],
+    /// Rolling torque on i (`ROLL`).
+    pub rt: [[f64; BATCH]; 3],
 }
 
 impl Default for BatchIn {
@@ -53,6 +61,9 @@ impl Default for BatchIn {
             v: [[0.0; BATCH]; 3],
             ws: [[0.0; BATCH]; 3],
             h: [[0.0; BATCH]; 3],
+            w: [[0.0; BATCH]; 3],
+            r_eff: [1.0; BATCH],
+            inv_i: [1.0; BATCH],
         }
     }
 }
@@ -63,13 +74,21 @@ impl Default for BatchOut {
             f: [[0.0; BATCH]; 3],
             nft: [[0.0; BATCH]; 3],
             h: [[0.0; BATCH]; 3],
+            rt: [[0.0; BATCH]; 3],
         }
     }
 }
 
-/// Lane l of the batch: [`PairLaw::evaluate`]`::<true, false>` without branches.
+/// Lane l of the batch: [`PairLaw::evaluate`]`::<true, ROLL>` without branches.
 #[inline(always)]
-fn lane(law: &PairLaw, (eta_n, eta_t): (f64, f64), a: &BatchIn, o: &mut BatchOut, l: usize) {
+fn lane<const ROLL: bool>(
+    law: &PairLaw,
+    (eta_n, eta_t): (f64, f64),
+    dt: f64,
+    a: &BatchIn,
+    o: &mut BatchOut,
+    l: usize,
+) {
     let d = [a.d[0][l], a.d[1][l], a.d[2][l]];
     let dist = a.dist2[l].sqrt();
     let inv = 1.0 / dist;
@@ -126,25 +145,45 @@ fn lane(law: &PairLaw, (eta_n, eta_t): (f64, f64), a: &BatchIn, o: &mut BatchOut
     o.nft[0][l] = n[1] * ftc[2] - n[2] * ftc[1];
     o.nft[1][l] = n[2] * ftc[0] - n[0] * ftc[2];
     o.nft[2][l] = n[0] * ftc[1] - n[1] * ftc[0];
+    if ROLL {
+        // PairLaw::evaluate's rolling torque, its `w2 > 0` test a select: with ω_rel = 0
+        // the quotient below is NaN (0/0) and is not picked.
+        let w = [a.w[0][l], a.w[1][l], a.w[2][l]];
+        let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        let wn = w2.sqrt();
+        let m = (law.mu_r * a.r_eff[l] * f_n.max(0.0)).min(wn / (dt * a.inv_i[l]));
+        let s = -m / wn;
+        for (rt, wk) in o.rt.iter_mut().zip(w) {
+            rt[l] = if w2 > 0.0 { wk * s } else { 0.0 };
+        }
+    }
+}
+
+/// The constants of a batch: the resolved law, its (η_n, η_t) and the time step.
+#[derive(Clone, Copy)]
+pub struct BatchLaw<'a> {
+    pub law: &'a PairLaw,
+    pub eta: (f64, f64),
+    pub dt: f64,
 }
 
 #[inline(always)]
-fn batch_generic(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+fn batch_generic<const ROLL: bool>(c: BatchLaw<'_>, a: &BatchIn, o: &mut BatchOut, lanes: usize) {
     for l in 0..lanes.min(BATCH) {
-        lane(law, eta, a, o, l);
+        lane::<ROLL>(c.law, c.eta, c.dt, a, o, l);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn batch_avx2(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
-    batch_generic(law, eta, a, o, lanes)
+fn batch_avx2<const ROLL: bool>(c: BatchLaw<'_>, a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+    batch_generic::<ROLL>(c, a, o, lanes)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn batch_avx512(law: &PairLaw, eta: (f64, f64), a: &BatchIn, o: &mut BatchOut, lanes: usize) {
-    batch_generic(law, eta, a, o, lanes)
+fn batch_avx512<const ROLL: bool>(c: BatchLaw<'_>, a: &BatchIn, o: &mut BatchOut, lanes: usize) {
+    batch_generic::<ROLL>(c, a, o, lanes)
 }
 
 /// Vector width to compile the batch for, chosen once per pass from what the CPU has.
@@ -189,10 +228,9 @@ impl Isa {
 
 /// Evaluate lanes `0..lanes` of `a` into `o` (more lanes may be computed, up to `BATCH`).
 #[inline]
-pub fn evaluate_batch(
+pub fn evaluate_batch<const ROLL: bool>(
     isa: Isa,
-    law: &PairLaw,
-    eta: (f64, f64),
+    c: BatchLaw<'_>,
     a: &BatchIn,
     o: &mut BatchOut,
     lanes: usize,
@@ -200,12 +238,12 @@ pub fn evaluate_batch(
     // A whole number of 8-wide vectors: no scalar remainder loop.
     let lanes = lanes.next_multiple_of(8);
     match isa {
-        Isa::Baseline => batch_generic(law, eta, a, o, lanes),
+        Isa::Baseline => batch_generic::<ROLL>(c, a, o, lanes),
         // SAFETY: `Isa::detect` / `available` return these only where the CPU has them.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { batch_avx2(law, eta, a, o, lanes) },
+        Isa::Avx2 => unsafe { batch_avx2::<ROLL>(c, a, o, lanes) },
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { batch_avx512(law, eta, a, o, lanes) },
+        Isa::Avx512 => unsafe { batch_avx512::<ROLL>(c, a, o, lanes) },
     }
 }
 
@@ -216,6 +254,8 @@ pub struct Columns<'a> {
     pub vel: &'a [V3],
     pub omega: &'a [V3],
     pub radius: &'a [f64],
+    /// 1/I (read with `ROLL` only).
+    pub inv_inertia: &'a [f64],
 }
 
 /// Where a part's pair results go: the force and torque columns of its own grains
@@ -227,32 +267,40 @@ pub struct Sink<'a> {
     pub torque: &'a mut [V3],
 }
 
-/// Pairs (`pi[k]`, `pj[k]`) with springs `h[k]`, in order, scattered into `sink`; with
-/// `CROSS` the force on i and n × F_t go to `cross[k]` instead (zero for pairs apart).
+/// Where a cross pair's results for its i go: `force[k]` (the force on i and n × F_t) and,
+/// with `ROLL`, `roll[k]` (the rolling torque on i); zero for pairs apart.
+pub struct CrossOut<'a> {
+    pub force: &'a mut [PairOut],
+    pub roll: &'a mut [V3],
+}
+
+/// Pairs (`pi[k]`, `pj[k]`) with springs `h[k]`, in order, scattered into `sink` (with
+/// `ROLL` the rolling torque too: −T_r at j, +T_r at i); with `CROSS` the results for i go
+/// to `cross` instead.
 ///
 /// # Safety
-/// Every `pi[k]`, `pj[k]` must be below the length of every column of `c`; every `pj[k]`
-/// (and, unless `CROSS`, `pi[k]`) in `sink.lo..sink.lo + len` for the length `len` of
-/// both sink columns; with `CROSS`, `cross` at least as long as `pi`.
+/// Every `pi[k]`, `pj[k]` must be below the length of every column of `c` (with `ROLL`,
+/// `inv_inertia` included); every `pj[k]` (and, unless `CROSS`, `pi[k]`) in
+/// `sink.lo..sink.lo + len` for the length `len` of both sink columns; with `CROSS`,
+/// `cross.force` (and with `ROLL` `cross.roll`) at least as long as `pi`.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn pair_chunk<const CROSS: bool>(
+pub unsafe fn pair_chunk<const CROSS: bool, const ROLL: bool>(
     isa: Isa,
-    law: &PairLaw,
-    eta: (f64, f64),
+    law: BatchLaw<'_>,
     c: Columns<'_>,
     pi: &[u32],
     pj: &[u32],
     h: &mut [V3],
     sink: &mut Sink<'_>,
-    cross: &mut [PairOut],
+    cross: CrossOut<'_>,
 ) {
     SCRATCH.with_borrow_mut(|sc| {
         // SAFETY: the caller's bounds.
-        unsafe { pair_chunk_in::<CROSS>(sc, isa, law, eta, c, pi, pj, h, sink, cross) }
+        unsafe { pair_chunk_in::<CROSS, ROLL>(sc, isa, law, c, pi, pj, h, sink, cross) }
     })
 }
 
-/// One thread's batch buffers (23 KiB), filled once and then reused: zeroing them for
+/// One thread's batch buffers (33 KiB), filled once and then reused: zeroing them for
 /// every chunk cost a tenth of the step. Padding lanes of a partly filled batch compute on
 /// whatever an earlier batch left there (finite values, the results are not read), so the
 /// results do not depend on what ran before on the thread.
@@ -275,21 +323,25 @@ thread_local! {
 /// # Safety
 /// As [`pair_chunk`].
 #[allow(clippy::too_many_arguments)]
-unsafe fn pair_chunk_in<const CROSS: bool>(
+unsafe fn pair_chunk_in<const CROSS: bool, const ROLL: bool>(
     sc: &mut Scratch,
     isa: Isa,
-    law: &PairLaw,
-    eta: (f64, f64),
+    law: BatchLaw<'_>,
     c: Columns<'_>,
     pi: &[u32],
     pj: &[u32],
     h: &mut [V3],
     sink: &mut Sink<'_>,
-    cross: &mut [PairOut],
+    cross: CrossOut<'_>,
 ) {
     let Scratch { a, b, slot } = sc;
+    let CrossOut {
+        force: cross,
+        roll: cross_roll,
+    } = cross;
     assert!(pj.len() == pi.len() && h.len() == pi.len());
     assert!(!CROSS || cross.len() >= pi.len());
+    assert!(!(CROSS && ROLL) || cross_roll.len() >= pi.len());
     assert_eq!(sink.force.len(), sink.torque.len());
     let lo = sink.lo;
     // SAFETY: the caller's bound on the pair indices.
@@ -317,8 +369,14 @@ unsafe fn pair_chunk_in<const CROSS: bool>(
             slot[q] = k as u32;
             *hk = [0.0; 3];
             if CROSS {
-                // SAFETY: base + k < pi.len() <= cross.len() (asserted).
-                unsafe { *cross.get_unchecked_mut(base + k) = PairOut::default() };
+                // SAFETY: base + k < pi.len() <= cross.len() (and, with ROLL,
+                // cross_roll.len()) (asserted).
+                unsafe {
+                    *cross.get_unchecked_mut(base + k) = PairOut::default();
+                    if ROLL {
+                        *cross_roll.get_unchecked_mut(base + k) = [0.0; 3];
+                    }
+                }
             }
             nt += (dist2 < rs * rs) as usize;
         }
@@ -330,19 +388,29 @@ unsafe fn pair_chunk_in<const CROSS: bool>(
             let (i, j) = unsafe { (*pi.get_unchecked(k as usize), *pj.get_unchecked(k as usize)) };
             let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
             let v = sub(at(c.vel, i), at(c.vel, j));
-            let ws = add(scale(at(c.omega, i), ri), scale(at(c.omega, j), rj));
+            let (wi, wj) = (at(c.omega, i), at(c.omega, j));
+            let ws = add(scale(wi, ri), scale(wj, rj));
             for x in 0..3 {
                 a.v[x][q] = v[x];
                 a.ws[x][q] = ws[x];
             }
+            if ROLL {
+                // As the scalar kernel of forces::pair_pass forms them.
+                for (aw, wk) in a.w.iter_mut().zip(sub(wi, wj)) {
+                    aw[q] = wk;
+                }
+                a.r_eff[q] = ri * rj / (ri + rj);
+                a.inv_i[q] = at1(c.inv_inertia, i) + at1(c.inv_inertia, j);
+            }
         }
-        evaluate_batch(isa, law, eta, a, b, nt);
+        evaluate_batch::<ROLL>(isa, law, a, b, nt);
         // Scatter in pair order: the order of the additions onto each grain is the order
         // of the list.
         for (l, &k) in slot[..nt].iter().enumerate() {
             let k = k as usize;
             let f = [b.f[0][l], b.f[1][l], b.f[2][l]];
             let nft = [b.nft[0][l], b.nft[1][l], b.nft[2][l]];
+            let rt = [b.rt[0][l], b.rt[1][l], b.rt[2][l]];
             // SAFETY: k < pi.len() (above); j − lo (and i − lo unless CROSS) below the
             // sink's length, and base + k below cross's (the caller's bounds).
             unsafe {
@@ -352,19 +420,30 @@ unsafe fn pair_chunk_in<const CROSS: bool>(
                 let fj = sink.force.get_unchecked_mut(jl);
                 *fj = sub(*fj, f);
                 let tj = sink.torque.get_unchecked_mut(jl);
-                *tj = add(*tj, scale(nft, at1(c.radius, j)));
+                let mut tp = scale(nft, at1(c.radius, j));
+                if ROLL {
+                    tp = sub(tp, rt);
+                }
+                *tj = add(*tj, tp);
                 if CROSS {
                     *cross.get_unchecked_mut(base + k) = PairOut {
                         force: f,
                         n_cross_ft: nft,
                     };
+                    if ROLL {
+                        *cross_roll.get_unchecked_mut(base + k) = rt;
+                    }
                 } else {
                     let il = i as usize - lo;
                     debug_assert!(il < sink.force.len());
                     let fi = sink.force.get_unchecked_mut(il);
                     *fi = add(*fi, f);
                     let ti = sink.torque.get_unchecked_mut(il);
-                    *ti = add(*ti, scale(nft, at1(c.radius, i)));
+                    let mut tp = scale(nft, at1(c.radius, i));
+                    if ROLL {
+                        tp = add(tp, rt);
+                    }
+                    *ti = add(*ti, tp);
                 }
                 *hb.get_unchecked_mut(k) = [b.h[0][l], b.h[1][l], b.h[2][l]];
             }
@@ -382,14 +461,25 @@ mod tests {
 
     /// Every vector width gives, lane by lane, the bits of the scalar `PairLaw::evaluate`
     /// (itself tested against `ContactLaw::evaluate`), in stick, slip, fresh contacts
-    /// (zero spring) and tension (F_n < 0).
+    /// (zero spring) and tension (F_n < 0); with rolling friction also for ω_rel = 0, a
+    /// torque at μ_r R F_n and one at the no-reversal limit ω_rel/(dt Σ1/I).
     #[test]
     fn batch_lanes_match_the_scalar_law_on_every_isa() {
-        let law = crate::dem::contact::test_paper_law(RollingModel::None);
+        check_lanes::<false>(RollingModel::None);
+        check_lanes::<true>(RollingModel::ConstantTorque { mu_r: 0.1 });
+    }
+
+    fn check_lanes<const ROLL: bool>(model: RollingModel) {
+        let law = crate::dem::contact::test_paper_law(model);
         let (dt, m_eff) = (1.6e-7, 2.27e-8);
         let p = PairLaw::new(&law, dt, Some(m_eff));
+        assert_eq!(p.rolling, ROLL);
         let eta = p.eta.unwrap();
+        let bl = BatchLaw { law: &p, eta, dt };
+        // Equal grains of R = 1.6e-4 m, m = 2 m_eff, I = 0.4 m R²: R_eff = R/2, Σ1/I = 2/I.
+        let (r_eff, inv_i) = (8e-5, 2.0 / (0.4 * 2.0 * m_eff * 1.6e-4 * 1.6e-4));
         let mut s = 11u64;
+        let (mut limited, mut capped) = (0, 0);
         for isa in Isa::available() {
             for round in 0..20 {
                 let mut a = BatchIn::default();
@@ -406,41 +496,67 @@ mod tests {
                         0 => [0.0; 3],
                         _ => scale([rng(&mut s), rng(&mut s), rng(&mut s)], 2e-3),
                     };
+                    // ω_rel: zero, tiny (the no-reversal limit binds) or large.
+                    let w = match l % 3 {
+                        0 => [0.0; 3],
+                        1 => scale([rng(&mut s), rng(&mut s), rng(&mut s)], 1e-6),
+                        _ => scale([rng(&mut s), rng(&mut s), rng(&mut s)], 50.0),
+                    };
                     for q in 0..3 {
                         a.d[q][l] = d[q];
                         a.v[q][l] = v[q];
                         a.ws[q][l] = ws[q];
                         a.h[q][l] = hk[q];
+                        a.w[q][l] = w[q];
                     }
                     a.dist2[l] = dot(d, d);
                     a.rs[l] = rs;
+                    a.r_eff[l] = r_eff;
+                    a.inv_i[l] = inv_i;
                     // The scalar kernel as forces::pair_pass calls it.
                     let dist = a.dist2[l].sqrt();
                     let n = scale(d, 1.0 / dist);
                     let v_rel = add(v, cross(ws, n));
                     let mut h = hk;
-                    let f = p.evaluate::<true, false>(
+                    let f = p.evaluate::<true, ROLL>(
                         n,
                         rs - dist,
                         v_rel,
                         eta,
                         dt,
                         &mut h,
-                        [0.0; 3],
-                        0.0,
-                        0.0,
+                        w,
+                        r_eff,
+                        inv_i,
                     );
-                    want.push((f.force, cross(n, f.tangential), h));
+                    if ROLL && norm2(w) > 0.0 {
+                        let t = norm2(f.rolling_torque).sqrt();
+                        let f_n = p.k_n * (rs - dist);
+                        if t < 0.999 * p.mu_r * r_eff * f_n {
+                            limited += 1;
+                        } else {
+                            capped += 1;
+                        }
+                    }
+                    want.push((f.force, cross(n, f.tangential), h, f.rolling_torque));
                 }
-                evaluate_batch(isa, &p, eta, &a, &mut b, BATCH);
+                evaluate_batch::<ROLL>(isa, bl, &a, &mut b, BATCH);
                 let bits = |v: V3| v.map(f64::to_bits);
-                for (l, (f, nft, h)) in want.into_iter().enumerate() {
+                for (l, (f, nft, h, rt)) in want.into_iter().enumerate() {
                     let lane = |c: &[[f64; BATCH]; 3]| [c[0][l], c[1][l], c[2][l]];
                     assert_eq!(bits(lane(&b.f)), bits(f), "{isa:?} lane {l}");
                     assert_eq!(bits(lane(&b.nft)), bits(nft), "{isa:?} lane {l}");
                     assert_eq!(bits(lane(&b.h)), bits(h), "{isa:?} lane {l}");
+                    if ROLL {
+                        assert_eq!(bits(lane(&b.rt)), bits(rt), "{isa:?} lane {l}");
+                    }
                 }
             }
         }
+        // Both branches of the rolling torque were exercised.
+        assert!(
+            !ROLL || (limited > 100 && capped > 100),
+            "{limited} {capped}"
+        );
     }
 }

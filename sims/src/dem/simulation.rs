@@ -39,7 +39,7 @@ impl DemSimulation {
         scene
             .validate()
             .map_err(|e| SetupError(format!("invalid scene: {e}")))?;
-        let p = packing::settled_column(scene, opts.cache_dir.as_deref())?;
+        let p = packing::settled_column(scene, opts.cache_dir.as_deref(), opts.run_dir.as_deref())?;
         Self::from_packing(scene, p)
     }
 
@@ -136,6 +136,12 @@ impl DemSimulation {
     /// count). For tests and profiling: the bits are the same for any split.
     pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
         self.solver.set_chunks(chunks);
+    }
+
+    /// Use the scalar pair kernel, not the vectorised one (tests: the same bits).
+    #[doc(hidden)]
+    pub fn use_scalar_pair_kernel(&mut self) {
+        self.solver.use_scalar_pair_kernel();
     }
 
     /// Mutable access for tests and setups that prescribe initial velocities.

@@ -171,6 +171,13 @@ impl Solver {
         }
     }
 
+    /// Take the scalar pair kernel instead of the vectorised batches (tests: both give the
+    /// same bits). The shared dashpot coefficients are dropped, so the pair pass computes
+    /// them per pair from the reduced mass, as the batches' setup did once.
+    pub fn use_scalar_pair_kernel(&mut self) {
+        self.pair_law.eta = None;
+    }
+
     /// Fix the work split (`None`: from the work and the thread count); the pair list is
     /// laid out again at once if its number of parts changes. Never changes the bits.
     pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
