@@ -295,7 +295,7 @@ pub fn cache_dir(given: Option<&Path>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("target/talus-cache"))
 }
 
-/// The scene's packing: the run directory's copy (`run_dir/packing-KEY.bin`, written by an
+/// The scene's packing: the run directory's copy (`run_dir/dem-packing-KEY.bin`, written by an
 /// earlier start of the same run), else the cache's (when `packing.cache`), else a fresh
 /// pluviation, then stored in the cache (when `packing.cache`) and in the run directory.
 /// The copy is what lets `talus run --resume` skip the pour from any working directory and
@@ -398,7 +398,7 @@ mod tests {
         .unwrap();
         let key = cache_key(&s);
         let mut t = s.clone();
-        t.numerics.skin_fraction = 0.05;
+        t.numerics.skin_fraction = 0.3;
         t.stop.kinetic_energy_fraction = 1e-3;
         t.scene.name = Some("other".into());
         assert_eq!(cache_key(&t), key);
