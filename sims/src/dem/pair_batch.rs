@@ -1,7 +1,8 @@
 //! The pair pass of the grain laws with tangential springs, a Coulomb limit and one dashpot
 //! coefficient for every pair (the paper's law; with `ROLL` also the constant rolling
-//! torque of [`PairLaw::evaluate`]) on batches of touching pairs in structure-of-arrays form, so that the compiler vectorises the contact arithmetic across
-//! pairs; where the CPU has AVX2 or AVX-512 the same code is compiled for those as well.
+//! torque of [`PairLaw::evaluate`]) on batches of touching pairs in structure-of-arrays
+//! form, so that the compiler vectorises the contact arithmetic across pairs; where the
+//! CPU has AVX2 or AVX-512 the same code is compiled for those as well.
 //!
 //! Each lane does the operations of [`PairLaw::evaluate`] in the same order; its two
 //! conditionals become selects between values that are both computed, which picks the same
@@ -300,7 +301,7 @@ pub unsafe fn pair_chunk<const CROSS: bool, const ROLL: bool>(
     })
 }
 
-/// One thread's batch buffers (33 KiB), filled once and then reused: zeroing them for
+/// One thread's batch buffers (32 KiB), filled once and then reused: zeroing them for
 /// every chunk cost a tenth of the step. Padding lanes of a partly filled batch compute on
 /// whatever an earlier batch left there (finite values, the results are not read), so the
 /// results do not depend on what ran before on the thread.
