@@ -342,10 +342,9 @@ fn write_cache(path: &Path, p: &Packing) -> Result<(), SetupError> {
             b.extend_from_slice(&v.to_le_bytes());
         }
     }
-    // Write then rename: a crash never leaves a half file under the final name.
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, &b).map_err(err)?;
-    std::fs::rename(&tmp, path).map_err(err)
+    // The run directory's atomic write (fsynced, a dot-named temporary that readers skip):
+    // a crash never leaves a half file under the final name, in the cache or in a run.
+    crate::output::write_atomic(path, &b).map_err(err)
 }
 
 fn read_cache(path: &Path) -> Result<Packing, SetupError> {
