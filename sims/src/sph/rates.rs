@@ -85,8 +85,11 @@ struct Image<'a> {
     x: [f64; 3],
     v: [f64; 3],
     rho: f64,
-    sigma: &'a Sym,
+    /// σ/ρ² of the image's particle.
+    sig_over: &'a Sym,
     mass: f64,
+    /// m/ρ of the image's particle.
+    vol: f64,
     r_as: Option<&'a Sym>,
     /// A wall particle (not a soil particle or ghost).
     wall: bool,
@@ -123,6 +126,12 @@ pub struct HalfPairs {
     incoming: Vec<(u32, u32)>,
     /// Fill cursor of the transposition (kept to reuse its allocation).
     fill: Vec<u32>,
+    /// Per particle, filled at the start of each sweep: σ/ρ² and the volume m/ρ, which
+    /// every pair of the particle reads (once per particle instead of a division per pair).
+    sig_over: Vec<Sym>,
+    vol: Vec<f64>,
+    /// The lowest soil centre: a particle higher than 2h above it has no ghost neighbours.
+    z_lo: f64,
 }
 
 impl HalfPairs {
@@ -132,6 +141,10 @@ impl HalfPairs {
         self.slots.resize(nl.entries(), Slot::default());
         self.rows.clear();
         self.rows.resize(n, Acc::default());
+        self.sig_over.clear();
+        self.sig_over.resize(n, ZERO);
+        self.vol.clear();
+        self.vol.resize(n, 0.0);
         self.in_offsets.clear();
         self.in_offsets.resize(n + 1, 0);
         for i in 0..nl.len() {
@@ -158,6 +171,24 @@ impl HalfPairs {
 
     fn incoming_of(&self, j: usize) -> &[(u32, u32)] {
         &self.incoming[self.in_offsets[j] as usize..self.in_offsets[j + 1] as usize]
+    }
+
+    /// σ/ρ², m/ρ and the lowest soil centre of the state `f` (the same expressions the
+    /// pairs used to form per pair, so the same bits).
+    fn derive(&mut self, f: &Fields<'_>) {
+        let n = f.x.len();
+        self.sig_over[..n]
+            .par_iter_mut()
+            .zip(self.vol[..n].par_iter_mut())
+            .enumerate()
+            .for_each(|(k, (s, v))| {
+                *s = over_rho2(&f.sigma[k], f.rho[k]);
+                *v = f.mass[k] / f.rho[k];
+            });
+        self.z_lo = f.x[..f.n_soil]
+            .par_iter()
+            .map(|x| x[2])
+            .reduce(|| f64::INFINITY, f64::min);
     }
 }
 
@@ -280,11 +311,11 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
         };
         acc.drho += j.mass * (vr[0] * g[0] + vr[1] * g[1] + vr[2] * g[2]);
         if DD {
-            acc.drho += diffusion_flux(p, j.rho - rho_i, gw, r2) * (j.mass / j.rho);
+            acc.drho += diffusion_flux(p, j.rho - rho_i, gw, r2) * j.vol;
         }
     }
     // ∂v^α/∂x^β = Σ (m_j/ρ_j)(v_j − v_i)^α ∂_β W_ij.
-    let vol = j.mass / j.rho;
+    let vol = j.vol;
     for (row, va) in acc.grad_v.iter_mut().zip(vij) {
         for (l, gb) in row.iter_mut().zip(g) {
             *l -= vol * va * gb;
@@ -296,8 +327,7 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     }
     if SOIL_I {
         // Eq. (4), index-corrected (brief §A3): Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij δ + f^n (R_i + R_j)) ∇W.
-        let inv2 = 1.0 / (j.rho * j.rho);
-        let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + j.sigma[k] * inv2);
+        let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + j.sig_over[k]);
         if AV {
             let pi = p.av.pi_ij(vx, r2, 0.5 * (rho_i + j.rho));
             t[0] -= pi;
@@ -398,22 +428,34 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const D
     out: &mut [Rate],
 ) {
     let ns = f.n_soil;
+    hp.derive(f);
+    let HalfPairs {
+        slots,
+        rows,
+        sig_over,
+        vol,
+        ..
+    } = hp;
+    let d = Derived { sig_over, vol };
     let off = nl.offsets();
-    let base = off[0] as usize;
-    let HalfPairs { slots, rows, .. } = hp;
     rows_pass::<AV, AS, DD>(
         f,
+        &d,
         nl,
         p,
         0..ns,
         &mut rows[..ns],
-        &mut slots[..off[ns] as usize - base],
-        base,
+        &mut slots[..off[ns] as usize],
+        0,
     );
     let hp = &*hp;
+    let d = Derived {
+        sig_over: &hp.sig_over,
+        vol: &hp.vol,
+    };
     out.par_iter_mut().enumerate().for_each(|(j, o)| {
         *o = if j < ns {
-            gather::<AV, AS, PL, JA, DD>(f, nl, hp, p, j)
+            gather::<AV, AS, PL, JA, DD>(f, &d, nl, hp, p, j)
         } else {
             Rate::default()
         };
@@ -421,9 +463,11 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const D
 }
 
 /// Pass 1 over soil rows `range` (split in halves with `rayon::join`, so each task owns its
-/// rows' slots: no allocation, no shared writes).
+/// rows' slots: no allocation, no shared writes). `base` is the entry index of `slots[0]`.
+#[allow(clippy::too_many_arguments)]
 fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
     f: &Fields<'_>,
+    d: &Derived<'_>,
     nl: &NeighbourList,
     p: &Params,
     range: std::ops::Range<usize>,
@@ -438,16 +482,15 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
         let (ra, rb) = rows.split_at_mut(mid - range.start);
         let (sa, sb) = slots.split_at_mut(split);
         rayon::join(
-            || rows_pass::<AV, AS, DD>(f, nl, p, range.start..mid, ra, sa, base),
-            || rows_pass::<AV, AS, DD>(f, nl, p, mid..range.end, rb, sb, off[mid] as usize),
+            || rows_pass::<AV, AS, DD>(f, d, nl, p, range.start..mid, ra, sa, base),
+            || rows_pass::<AV, AS, DD>(f, d, nl, p, mid..range.end, rb, sb, off[mid] as usize),
         );
         return;
     }
     let two_h = p.kernel.support();
     for (i, acc_out) in range.zip(rows.iter_mut()) {
         let (xi, vi, rho_i, m_i) = (&f.x[i], &f.v[i], f.rho[i], f.mass[i]);
-        let sig_over_i = over_rho2(&f.sigma[i], rho_i);
-        let vol_i = m_i / rho_i;
+        let (sig_over_i, vol_i) = (&d.sig_over[i], d.vol[i]);
         let r_i = tensile_stress::<AS>(f, i);
         let mut acc = Acc::default();
         let row = nl.of(i);
@@ -466,8 +509,9 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
                     x: *xj,
                     v: f.v[j],
                     rho: f.rho[j],
-                    sigma: &f.sigma[j],
+                    sig_over: &d.sig_over[j],
                     mass: f.mass[j],
+                    vol: d.vol[j],
                     r_as: r_pair.map(|r| r.1),
                     wall: true,
                     v_rho: None,
@@ -478,7 +522,7 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
                     xi,
                     vi,
                     rho_i,
-                    &sig_over_i,
+                    sig_over_i,
                     r_pair.map(|r| r.0),
                     image,
                 );
@@ -489,15 +533,8 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
                 *slot = pair_sym::<AV, AS, DD>(
                     &mut acc,
                     p,
-                    (xi, vi, rho_i, &sig_over_i, m_i, vol_i),
-                    (
-                        xj,
-                        &f.v[j],
-                        rho_j,
-                        &over_rho2(&f.sigma[j], rho_j),
-                        m_j,
-                        m_j / rho_j,
-                    ),
+                    (xi, vi, rho_i, sig_over_i, m_i, vol_i),
+                    (xj, &f.v[j], rho_j, &d.sig_over[j], m_j, d.vol[j]),
                     r_pair,
                 );
             }
@@ -507,6 +544,12 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
 }
 
 const ZERO: Sym = [0.0; 6];
+
+/// The per-particle values of [`HalfPairs::derive`], borrowed beside the mutable slots.
+struct Derived<'a> {
+    sig_over: &'a [Sym],
+    vol: &'a [f64],
+}
 
 #[inline(always)]
 fn over_rho2(sig: &Sym, rho: f64) -> Sym {
@@ -530,6 +573,7 @@ fn tensile_stress<'a, const AS: bool>(f: &Fields<'a>, k: usize) -> Option<&'a Sy
 #[inline(always)]
 fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const DD: bool>(
     f: &Fields<'_>,
+    d: &Derived<'_>,
     nl: &NeighbourList,
     hp: &HalfPairs,
     p: &Params,
@@ -553,7 +597,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
     }
     if p.floor {
         let (xj, vj, rho_j) = (&f.x[j], &f.v[j], f.rho[j]);
-        let sig_over = over_rho2(&f.sigma[j], rho_j);
+        let sig_over = &d.sig_over[j];
         let r_j = tensile_stress::<AS>(f, j);
         let two_h = p.kernel.support();
         // The floor's ghost of every soil neighbour n, in ascending n (incoming i < j, then
@@ -571,19 +615,24 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
                 x: [xn[0], xn[1], -xn[2]],
                 v: [-vn[0], -vn[1], -vn[2]],
                 rho: f.rho[n],
-                sigma: &f.sigma[n],
+                sig_over: &d.sig_over[n],
                 mass: f.mass[n],
+                vol: d.vol[n],
                 r_as: r_pair.map(|r| r.1),
                 wall: false,
                 v_rho: Some([vn[0], vn[1], -vn[2]]),
             };
-            pair::<AV, AS, true, DD>(acc, p, xj, vj, rho_j, &sig_over, r_pair.map(|r| r.0), image);
+            pair::<AV, AS, true, DD>(acc, p, xj, vj, rho_j, sig_over, r_pair.map(|r| r.0), image);
         };
-        for &(_, i) in hp.incoming_of(j) {
-            ghost(&mut acc, i as usize);
-        }
-        for &n in nl.of(j) {
-            ghost(&mut acc, n as usize);
+        // A neighbour's ghost is within 2h only if z_j + z_n < 2h; none is when even the
+        // lowest soil centre is too high (the same test, skipped for the whole column).
+        if xj[2] + hp.z_lo < two_h {
+            for &(_, i) in hp.incoming_of(j) {
+                ghost(&mut acc, i as usize);
+            }
+            for &n in nl.of(j) {
+                ghost(&mut acc, n as usize);
+            }
         }
         if 2.0 * xj[2] < two_h {
             let r_self = r_j.map(|_| r_j.unwrap_or(&ZERO));
@@ -591,13 +640,14 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
                 x: [xj[0], xj[1], -xj[2]],
                 v: [-vj[0], -vj[1], -vj[2]],
                 rho: rho_j,
-                sigma: &f.sigma[j],
+                sig_over,
                 mass: f.mass[j],
+                vol: d.vol[j],
                 r_as: r_self,
                 wall: false,
                 v_rho: Some([vj[0], vj[1], -vj[2]]),
             };
-            pair::<AV, AS, true, DD>(&mut acc, p, xj, vj, rho_j, &sig_over, r_self, image);
+            pair::<AV, AS, true, DD>(&mut acc, p, xj, vj, rho_j, sig_over, r_self, image);
         }
     }
     finish::<PL, JA>(&acc, &f.sigma[j], p)
@@ -676,6 +726,8 @@ mod tests {
                         .then(|| (r_i.unwrap_or(&ZERO), r_j.unwrap_or(&ZERO)));
                     let wall = j >= f.n_soil;
                     let xj = f.x[j];
+                    let sig_over_j = over_rho2(&f.sigma[j], f.rho[j]);
+                    let vol_j = f.mass[j] / f.rho[j];
                     if wall {
                         let d2: f64 = (0..3).map(|k| (xi[k] - xj[k]).powi(2)).sum();
                         acc.touches_wall |= d2 < two_h * two_h;
@@ -684,8 +736,9 @@ mod tests {
                         x: xj,
                         v: f.v[j],
                         rho: f.rho[j],
-                        sigma: &f.sigma[j],
+                        sig_over: &sig_over_j,
                         mass: f.mass[j],
+                        vol: vol_j,
                         r_as: r_pair.map(|r| r.1),
                         wall,
                         v_rho: None,
@@ -706,8 +759,9 @@ mod tests {
                             x: [xj[0], xj[1], -xj[2]],
                             v: [-vj[0], -vj[1], -vj[2]],
                             rho: f.rho[j],
-                            sigma: &f.sigma[j],
+                            sig_over: &sig_over_j,
                             mass: f.mass[j],
+                            vol: vol_j,
                             r_as: r_pair.map(|r| r.1),
                             wall: false,
                             v_rho: Some([vj[0], vj[1], -vj[2]]),
@@ -728,8 +782,9 @@ mod tests {
                     x: [xi[0], xi[1], -xi[2]],
                     v: [-vi[0], -vi[1], -vi[2]],
                     rho: rho_i,
-                    sigma: &f.sigma[i],
+                    sig_over: &sig_over,
                     mass: f.mass[i],
+                    vol: f.mass[i] / rho_i,
                     r_as: r_i,
                     wall: false,
                     v_rho: Some([vi[0], vi[1], -vi[2]]),
