@@ -31,7 +31,9 @@ pub struct Rate {
     pub dsig: Sym,
     /// Plastic multiplier rate λ̇ (Eq. 14) [1/s].
     pub lambda_dot: f64,
-    /// max_j |φ_ij| of Eq. (17) [m/s].
+    /// max |φ_ij| of Eq. (17) over the pairs whose terms this particle's sweep formed [m/s]:
+    /// every pair is formed once (a soil pair by its lower index), so the maximum over all
+    /// particles is max_ij |φ_ij|, which is all the time step needs.
     pub phi_max: f64,
     /// Soil particle with a wall particle inside its support (§3.1 stop rule).
     pub touches_wall: bool,
@@ -100,17 +102,18 @@ struct Image<'a> {
 }
 
 /// The share of a half-list pair (i, j), i < j, that goes to j: what `pair_sym` computed
-/// once for both (Newton's third law for Eq. 4, the mirror terms of Eqs. 3 and 15).
+/// once for both (Newton's third law for Eq. 4, the mirror terms of Eqs. 3 and 15). Kept
+/// small (56 bytes): reading the slots was a third of a step, waiting on memory. What j can
+/// form from i's fields with the same operations (vol_i v_ij) is not stored, nor |φ_ij|,
+/// which i's row already holds (see [`Rate::phi_max`]).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Slot {
     /// m_i v_ij · ∇_i W_ij (= m_i v_ji · ∇_j W_ji).
     drho: f64,
-    /// vol_i v_ij and ∇_i W_ij: j's velocity gradient gets −vol_i v_ij ⊗ ∇_i W_ij.
-    a: [f64; 3],
+    /// ∇_i W_ij: j's velocity gradient gets −vol_i v_ij ⊗ ∇_i W_ij.
     g: [f64; 3],
     /// −m_i T_ij ∇_i W_ij (T symmetric in i and j).
     acc: [f64; 3],
-    phi: f64,
 }
 
 /// Work arrays of the half-list sweep, sized at each neighbour-list rebuild (never inside
@@ -270,10 +273,8 @@ fn pair_sym<const AV: bool, const AS: bool, const DD: bool>(
     }
     Slot {
         drho: drho_j,
-        a: [vol_i * vij[0], vol_i * vij[1], vol_i * vij[2]],
         g,
         acc: [-m_i * tg[0], -m_i * tg[1], -m_i * tg[2]],
-        phi: phi_abs,
     }
 }
 
@@ -580,19 +581,24 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
     j: usize,
 ) -> Rate {
     let mut acc = hp.rows[j];
-    for &(e, _) in hp.incoming_of(j) {
+    let vj = &f.v[j];
+    for &(e, i) in hp.incoming_of(j) {
         let s = &hp.slots[e as usize];
+        let (vi, vol_i) = (&f.v[i as usize], d.vol[i as usize]);
+        // vol_i v_ij as `pair_sym` formed it.
+        let a = [
+            vol_i * (vi[0] - vj[0]),
+            vol_i * (vi[1] - vj[1]),
+            vol_i * (vi[2] - vj[2]),
+        ];
         acc.drho += s.drho;
-        for (row, a) in acc.grad_v.iter_mut().zip(s.a) {
+        for (row, a) in acc.grad_v.iter_mut().zip(a) {
             for (l, g) in row.iter_mut().zip(s.g) {
                 *l -= a * g;
             }
         }
         for (a, t) in acc.acc.iter_mut().zip(s.acc) {
             *a += t;
-        }
-        if s.phi > acc.phi_max {
-            acc.phi_max = s.phi;
         }
     }
     if p.floor {
@@ -934,9 +940,14 @@ mod tests {
                     b.dsig
                 );
             }
-            assert!(close(a.phi_max, b.phi_max, b.phi_max.max(1e-30)), "phi {i}");
+            // A particle's φ_max covers the pairs it formed, so it can only fall short.
+            assert!(a.phi_max <= b.phi_max, "phi {i}");
             assert_eq!(a.touches_wall, b.touches_wall, "touches_wall {i}");
         }
+        // Every pair is formed by one particle: the maxima over all agree.
+        let max_phi = |rs: &[Rate]| rs.iter().map(|r| r.phi_max).fold(0.0, f64::max);
+        assert_eq!(max_phi(&out), max_phi(&want), "max phi");
+        assert!(max_phi(&out) > 0.0);
         assert!(out.iter().any(|r| r.touches_wall) && s_acc > 0.0);
     }
 
