@@ -122,6 +122,38 @@ fn one_and_two_threads_give_identical_bits() {
     assert_eq!(run(1), run(2));
 }
 
+/// Positions, velocities and stresses after `steps` steps, as bits.
+fn state_bits(s: &SphScene, steps: u64) -> Vec<u64> {
+    let mut sim = SphSimulation::new(s, &SetupOptions::default()).unwrap();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let v = sim.view();
+    let mut bits: Vec<u64> = Vec::new();
+    bits.extend(v.position.iter().flatten().map(|x| x.to_bits()));
+    bits.extend(v.velocity.iter().flatten().map(|x| x.to_bits()));
+    bits.extend(sim.stresses().iter().flatten().map(|x| x.to_bits()));
+    bits
+}
+
+/// For cohesionless soil below φ = 36.87° Bui's corrections leave no tensile principal
+/// stress (derived in `drucker_prager`), and the apex is returned exactly, so the artificial
+/// stress never acts: a released column (free surface at the apex) gives the same bits with
+/// it on and off. At φ = 45° it acts, and the bits differ (the comparison can fail).
+#[test]
+fn artificial_stress_is_inert_for_cohesionless_soil_below_36_87_deg() {
+    let mut s = coarse(1.0);
+    s.wall.motion = WallMotion::Release;
+    for (phi, inert) in [(30.0, true), (45.0, false)] {
+        s.material.friction_deg = phi;
+        s.effects.artificial_stress = true;
+        let on = state_bits(&s, 150);
+        s.effects.artificial_stress = false;
+        let off = state_bits(&s, 150);
+        assert_eq!(on == off, inert, "phi = {phi}");
+    }
+}
+
 /// An effect that is off has no particle columns: plastic strain and layer tags are absent
 /// from the view; with them on they are present and the tags count the layers.
 #[test]

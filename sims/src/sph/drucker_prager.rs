@@ -106,20 +106,29 @@ impl DruckerPrager {
     /// Bui's corrections (brief §A6), in order: (1) tension cracking: if −α_φ I₁ + k_c < 0,
     /// shift the normal stresses by −(I₁ − k_c/α_φ)/3; (2) scaling back: if
     /// −α_φ I₁ + k_c < √J₂, scale s by r = (−α_φ I₁ + k_c)/√J₂. Returns the corrected stress.
+    ///
+    /// A state that (1) cuts, or that (2) finds at the apex (−α_φ I₁ + k_c ≤ 0, so r = 0),
+    /// is returned as the apex itself, σ = k_c/(3 α_φ) δ: in exact arithmetic (1) leaves
+    /// I₁ = k_c/α_φ, so −α_φ I₁ + k_c = 0 and (2) scales s to zero. Carried out in floating
+    /// point, the two steps left a rounding-level remainder (σ ≈ +1e-15 δ Pa for c = 0), a
+    /// "tensile" state that switched the artificial stress on, with R ~ 1e-21, at a pow per
+    /// pair.
     #[inline]
     pub fn return_map(&self, sigma: &Sym) -> Sym {
         let mut out = *sigma;
         let i1 = trace(&out);
+        let apex = self.k_c / (3.0 * self.alpha_phi);
         if -self.alpha_phi * i1 + self.k_c < 0.0 {
-            let shift = (i1 - self.k_c / self.alpha_phi) / 3.0;
-            out[0] -= shift;
-            out[1] -= shift;
-            out[2] -= shift;
+            // α_φ > 0 here (k_c ≥ 0).
+            return [apex, apex, apex, 0.0, 0.0, 0.0];
         }
         let i1 = trace(&out);
         let cap = -self.alpha_phi * i1 + self.k_c;
         let sqrt_j2 = j2(&out).sqrt();
         if cap < sqrt_j2 {
+            if cap <= 0.0 && self.alpha_phi > 0.0 {
+                return [apex, apex, apex, 0.0, 0.0, 0.0];
+            }
             let r = (cap / sqrt_j2).max(0.0);
             let m = i1 / 3.0;
             let s = deviator(&out);
@@ -242,8 +251,8 @@ mod tests {
         /// −p (1 − 2√3 α_φ) (the largest principal deviator is (2/√3)√J₂ ≤ (2/√3)·3 α_φ p),
         /// which is compressive for α_φ < 1/(2√3), i.e. φ < 36.87°. So after Bui's
         /// corrections no principal stress is tensile and the artificial stress of
-        /// Gray et al. (2001) does not act on them: for the paper's φ = 30°, c = 0 it is all
-        /// but inert (a quick-sph-a0.55 run with it off: h_f within 2e-7). Beyond 36.87° it acts.
+        /// Gray et al. (2001) does not act on them: for the paper's φ = 30°, c = 0 it is inert
+        /// (the same bits on and off: `sims/tests/sph_robustness.rs`). Beyond 36.87° it acts.
         #[test]
         fn no_tensile_principal_stress_on_the_cohesionless_cone_below_36_87_deg(
             trial in sym_strategy(5e4), phi in 5.0f64..36.8,
@@ -252,6 +261,41 @@ mod tests {
             let scale = 1.0 + trial.iter().map(|v| v.abs()).fold(0.0, f64::max);
             let r = crate::sph::gray2001_artificial_stress::artificial_stress(&out, 1.0, 1.0);
             prop_assert!(r.iter().all(|v| v.abs() <= 1e-9 * scale), "{:?} -> {:?}", out, r);
+        }
+    }
+
+    /// Beyond the apex (tension, with or without shear) the corrections return the apex
+    /// exactly: σ = 0 for c = 0, so the artificial stress is exactly off (no rounding-level
+    /// tension), and σ = k_c/(3 α_φ) δ with cohesion.
+    #[test]
+    fn states_beyond_the_apex_return_exactly_to_it() {
+        let cases: [Sym; 4] = [
+            [1e-15, 1e-15, 1e-15, 0.0, 0.0, 0.0],
+            [300.0, 120.0, 45.0, 0.0, 0.0, 0.0],
+            [4.1e3, -2.3e2, 7.7e2, 1.3e2, -8.9e2, 3.3e1],
+            // Nearly on the apex: the tension cut alone leaves I₁ = 0 up to rounding.
+            [
+                1.0 / 3.0,
+                1.0 / 7.0,
+                -(1.0 / 3.0 + 1.0 / 7.0) + 1e-16,
+                0.1,
+                0.2,
+                0.3,
+            ],
+        ];
+        for phi in [20.0, 30.0, 45.0] {
+            let m0 = dp(0.0, phi);
+            for s in &cases {
+                let out = m0.return_map(s);
+                assert_eq!(out, [0.0; 6], "c = 0, phi = {phi}: {s:?} -> {out:?}");
+                let r = crate::sph::gray2001_artificial_stress::artificial_stress(&out, 1.0, 1.0);
+                assert_eq!(r, [0.0; 6]);
+            }
+            let m1 = dp(500.0, phi);
+            let apex = m1.k_c / (3.0 * m1.alpha_phi);
+            let out = m1.return_map(&[5.0 * apex, 4.0 * apex, 3.0 * apex, 0.0, 0.0, 0.0]);
+            assert_eq!(out, [apex, apex, apex, 0.0, 0.0, 0.0]);
+            assert!((yield_function(&out, m1.alpha_phi, m1.k_c)).abs() <= 1e-12 * apex);
         }
     }
 

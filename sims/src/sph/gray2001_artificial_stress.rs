@@ -7,12 +7,11 @@
 //!
 //! For cohesionless soil with φ < 36.87° it never acts: Bui's corrections keep every state
 //! on or inside the cone, where the largest principal stress is ≤ −p (1 − 2√3 α_φ) < 0
-//! (derived and tested in `drucker_prager`; only the predictor's uncorrected half-step states
-//! can be tensile). The paper's φ = 30°, c = 0 runs are therefore all but unchanged by it
-//! (measured: quick-sph-a0.55 with it off ends with the same step count and h_f within
-//! 2e-7 relative, α_r and r_f the same to 4 digits), so it cannot
-//! be the cause of the repose angle below φ that the paper suspects; it matters with cohesion
-//! or φ > 36.87°.
+//! (derived and tested in `drucker_prager`), and return a state beyond the apex exactly to
+//! σ = 0. Both evaluations of a step follow the corrections, so no state it sees is tensile:
+//! the paper's φ = 30°, c = 0 runs give the same bits with it on and off
+//! (`sims/tests/sph_robustness.rs`; quick-sph-a0.55 too). It cannot be the cause of the
+//! repose angle below φ that the paper suspects; it matters with cohesion or φ > 36.87°.
 
 use super::tensor::{to_mat, Sym};
 use nalgebra::{Matrix3, SymmetricEigen};
