@@ -96,33 +96,7 @@ fn an_instability_is_reported_with_step_particle_and_quantity() {
     assert!(e.to_string().contains("step 2: particle 17: speed"));
 }
 
-/// Same scene, 1 and 2 threads: bitwise-identical positions, velocities and stresses.
-#[test]
-fn one_and_two_threads_give_identical_bits() {
-    let s = coarse(1.0);
-    let run = |n: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut sim = SphSimulation::new(&s, &SetupOptions::default()).unwrap();
-            for _ in 0..120 {
-                sim.step().unwrap();
-            }
-            let v = sim.view();
-            let mut bits: Vec<u64> = Vec::new();
-            bits.extend(v.position.iter().flatten().map(|x| x.to_bits()));
-            bits.extend(v.velocity.iter().flatten().map(|x| x.to_bits()));
-            bits.extend(sim.stresses().iter().flatten().map(|x| x.to_bits()));
-            bits.extend(v.plastic_strain.unwrap().iter().map(|x| x.to_bits()));
-            bits
-        })
-    };
-    assert_eq!(run(1), run(2));
-}
-
-/// Positions, velocities and stresses after `steps` steps, as bits.
+/// Positions, velocities, stresses and (when on) plastic strains after `steps` steps, as bits.
 fn state_bits(s: &SphScene, steps: u64) -> Vec<u64> {
     let mut sim = SphSimulation::new(s, &SetupOptions::default()).unwrap();
     for _ in 0..steps {
@@ -133,7 +107,28 @@ fn state_bits(s: &SphScene, steps: u64) -> Vec<u64> {
     bits.extend(v.position.iter().flatten().map(|x| x.to_bits()));
     bits.extend(v.velocity.iter().flatten().map(|x| x.to_bits()));
     bits.extend(sim.stresses().iter().flatten().map(|x| x.to_bits()));
+    bits.extend(
+        v.plastic_strain
+            .iter()
+            .flat_map(|e| e.iter())
+            .map(|x| x.to_bits()),
+    );
     bits
+}
+
+/// Same scene, 1 and 2 threads: bitwise-identical positions, velocities, stresses and
+/// plastic strains.
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let s = coarse(1.0);
+    let run = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
+        pool.install(|| state_bits(&s, 120))
+    };
+    assert_eq!(run(1), run(2));
 }
 
 /// For cohesionless soil below φ = 36.87° Bui's corrections leave no tensile principal
