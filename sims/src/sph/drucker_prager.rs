@@ -118,12 +118,11 @@ impl DruckerPrager {
         let mut out = *sigma;
         let i1 = trace(&out);
         let apex = self.k_c / (3.0 * self.alpha_phi);
-        if -self.alpha_phi * i1 + self.k_c < 0.0 {
+        let cap = -self.alpha_phi * i1 + self.k_c;
+        if cap < 0.0 {
             // α_φ > 0 here (k_c ≥ 0).
             return [apex, apex, apex, 0.0, 0.0, 0.0];
         }
-        let i1 = trace(&out);
-        let cap = -self.alpha_phi * i1 + self.k_c;
         let sqrt_j2 = j2(&out).sqrt();
         if cap < sqrt_j2 {
             if cap <= 0.0 && self.alpha_phi > 0.0 {
