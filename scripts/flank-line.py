@@ -5,7 +5,7 @@ Usage: scripts/flank-line.py RUN_DIR...   (a run directory, or docs/measured/PRE
 
 Reads summary.json and surface.csv and fits an ordinary least-squares line to the samples of
 the repose window the run used (`repose_window_m`; the run itself fits a Huber line, so the
-slopes differ by a few tenths of a degree). The theory's cone (Eqs. 21-22, `talus theory
+slopes differ by a few tenths of a degree). The theory's cone (Eqs. 22a-b, corrected; `talus theory
 --aspect A --repose-deg ALPHA`) is a straight flank from the apex to a toe of zero height, so
 its h_f and r_f are to be compared with these intercepts as well as with the measured h_f
 (mean top near the axis) and toe r_f (where the deposit ends, see docs/run-directory.md).
