@@ -56,7 +56,7 @@ fn status(dir: &Path) -> String {
     v["status"].as_str().unwrap_or("").to_string()
 }
 
-/// Every output file (checkpoints and status.json left out); summary.json without the two
+/// Every output file (checkpoints, status.json and pieces.csv left out); summary.json without the two
 /// keys that may differ.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     let mut out = BTreeMap::new();
@@ -64,7 +64,11 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         for e in std::fs::read_dir(dir.join(sub)).unwrap() {
             let e = e.unwrap();
             let name = e.file_name().into_string().unwrap();
-            if e.path().is_dir() || name == "status.json" || name.starts_with('.') {
+            if e.path().is_dir()
+                || name == "status.json"
+                || name == "pieces.csv"
+                || name.starts_with('.')
+            {
                 continue;
             }
             let mut bytes = std::fs::read(e.path()).unwrap();

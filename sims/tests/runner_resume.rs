@@ -13,6 +13,7 @@ use std::sync::Arc;
 use runner_support::{assert_same_files, temp_dir, toy_scene, InterruptAt, ToyScene, ToySim};
 use talus_sims::dem::{DemScene, DemSimulation};
 use talus_sims::output::checkpoint::list_checkpoints;
+use talus_sims::output::pieces::parse_pieces_csv;
 use talus_sims::runner::{resume_scene, run_scene, RunError, RunOptions};
 use talus_sims::scene::{SceneSource, SceneSpec};
 use talus_sims::sim::{Checkpoint, SetupError, SetupOptions, Simulation};
@@ -102,6 +103,79 @@ fn an_interrupted_toy_run_resumes_to_the_same_bytes() {
     strip_scene(&a);
     strip_scene(&c);
     assert_same_files(&a, &c);
+}
+
+/// pieces.csv: one row a process, contiguous in steps, adding up to the summary's
+/// `wall_seconds`; a run that was never resumed has one.
+#[test]
+fn the_pieces_ledger_adds_up_to_the_wall_seconds_of_a_resumed_run() {
+    let scene = toy_with_checkpoints(100);
+    let read = |d: &Path| {
+        parse_pieces_csv(&std::fs::read_to_string(d.join("pieces.csv")).unwrap()).unwrap()
+    };
+    let a = temp_dir("pieces-a");
+    let whole = run_scene(&scene, ToySim::new, &a, &opts(1, None)).unwrap();
+    let p = read(&a);
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert_eq!((p[0].from_step, p[0].to_step), (0, whole.steps));
+    assert_eq!(p[0].threads, 1);
+    assert!((p[0].wall_seconds - whole.wall_seconds).abs() < 1e-3);
+
+    let b = temp_dir("pieces-b");
+    interrupted(&scene, ToySim::new, &b, 2, 250);
+    let p = read(&b);
+    assert_eq!(
+        (p.len(), p[0].from_step, p[0].to_step),
+        (1, 0, 250),
+        "{p:?}"
+    );
+    // A second piece interrupted too, then a third that finishes.
+    interrupted_resume(&scene, &b, 420);
+    let done = resume_scene(&scene, ToySim::new, &b, &opts(1, None)).unwrap();
+    let p = read(&b);
+    let spans: Vec<(u64, u64, usize)> = p
+        .iter()
+        .map(|q| (q.from_step, q.to_step, q.threads))
+        .collect();
+    assert_eq!(spans, [(0, 250, 2), (250, 420, 1), (420, done.steps, 1)]);
+    let sum: f64 = p.iter().map(|q| q.wall_seconds).sum();
+    assert!(
+        (sum - done.wall_seconds).abs() < 5e-3,
+        "{sum} vs {}",
+        done.wall_seconds
+    );
+    assert!(p.iter().all(|q| !q.cpu.is_empty() && q.started_unix_s > 0));
+
+    // A ledger lost from the directory: the resume records the earlier pieces as one gap.
+    let c = temp_dir("pieces-c");
+    interrupted(&scene, ToySim::new, &c, 1, 300);
+    std::fs::remove_file(c.join("pieces.csv")).unwrap();
+    resume_scene(&scene, ToySim::new, &c, &opts(1, None)).unwrap();
+    let p = read(&c);
+    assert_eq!(p.len(), 2, "{p:?}");
+    assert_eq!(
+        (p[0].from_step, p[0].to_step, p[0].cpu.as_str()),
+        (0, 300, "unrecorded")
+    );
+    assert_eq!(p[1].from_step, 300);
+}
+
+/// Resume the run in `dir` and interrupt it again at step `at`.
+fn interrupted_resume(scene: &ToyScene, dir: &Path, at: u64) {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    let build = move |s: &ToyScene| {
+        ToySim::new(s).map(|inner| InterruptAt {
+            inner,
+            at,
+            flag: f.clone(),
+        })
+    };
+    let e = resume_scene(scene, build, dir, &opts(1, Some(flag))).unwrap_err();
+    assert!(
+        matches!(e, RunError::Interrupted { step, .. } if step == at),
+        "{e}"
+    );
 }
 
 /// A run interrupted while its rest conditions are being held (the last step before its stop)

@@ -7,6 +7,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod csv;
 pub mod number;
+pub mod pieces;
 pub mod status;
 pub mod summary;
 pub mod vtu;
@@ -15,6 +16,7 @@ use std::path::{Path, PathBuf};
 
 pub use atomic::write_atomic;
 pub use csv::HistoryRow;
+pub use pieces::Piece;
 pub use status::{RunState, Status};
 pub use summary::Summary;
 
@@ -141,6 +143,17 @@ impl RunDir {
             let _ = std::fs::remove_file(old);
         }
         Ok(path)
+    }
+
+    /// `pieces.csv`: the ledger of the processes the run was made in.
+    pub fn write_pieces(&self, pieces: &[Piece]) -> Result<(), OutputError> {
+        self.write("pieces.csv", pieces::pieces_csv(pieces).as_bytes())
+    }
+
+    /// The ledger as written so far; `None` when there is none or it is not one.
+    pub fn read_pieces(&self) -> Option<Vec<Piece>> {
+        let text = std::fs::read_to_string(self.root.join("pieces.csv")).ok()?;
+        pieces::parse_pieces_csv(&text)
     }
 
     /// A fresh run: remove the checkpoints a previous run left in this directory.

@@ -19,7 +19,8 @@ use crate::observables::{
 use crate::output::checkpoint::{
     fnv1a64, list_checkpoints, CheckpointError, CheckpointReader, CheckpointWriter,
 };
-use crate::output::{HistoryRow, OutputError, RunDir, RunState, Status, Summary};
+use crate::output::pieces::{cpu_model, pieces_before};
+use crate::output::{HistoryRow, OutputError, Piece, RunDir, RunState, Status, Summary};
 use crate::scene::{SceneSpec, WallMotion};
 use crate::sim::{Checkpoint, PhysicsError, SetupError, Simulation};
 
@@ -117,6 +118,7 @@ where
     dir.clear_checkpoints()?;
     dir.write_status(&Status::new(RunState::Running, "running", 0, 0.0))?;
     dir.write_scene(&scene_text(scene))?;
+    dir.write_pieces(&[])?;
     in_pool(scene, dir, opts, build, None)
 }
 
@@ -301,6 +303,9 @@ struct Run<'a, S: SceneSpec> {
     wall_before_s: f64,
     /// `[scene] name`, else the name the run started with (kept across a resume).
     scene_name: String,
+    /// The pieces before this process (pieces.csv) and this one's, open-ended: its
+    /// `to_step` and `wall_seconds` are set at every checkpoint and at the stop.
+    pieces: Vec<Piece>,
 }
 
 /// The runner's own evolving state at the top of a loop iteration (with the solver's, what
@@ -334,6 +339,16 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             dt_samples: Vec::new(),
             scene_hash: fnv1a64(scene_text(scene).as_bytes()),
             wall_before_s: 0.0,
+            pieces: vec![Piece {
+                from_step: 0,
+                to_step: 0,
+                wall_seconds: 0.0,
+                threads,
+                cpu: cpu_model(),
+                started_unix_s: std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_secs()),
+            }],
             scene_name: scene
                 .header()
                 .name
@@ -384,7 +399,13 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                     r.remaining()
                 ))));
             }
-            resumed_at = Some(sim.progress().step);
+            let step = sim.progress().step;
+            resumed_at = Some(step);
+            let mut before = pieces_before(self.dir.read_pieces(), step, self.wall_before_s);
+            let mut this = self.pieces.pop().expect("the runner's own piece");
+            (this.from_step, this.to_step) = (step, step);
+            before.push(this);
+            self.pieces = before;
         }
         let mut reporter = Reporter::new(self.opts.quiet, self.t_f_est_s);
         // The rest test costs a pass over the particles (energies, wall contact): made every
@@ -395,9 +416,9 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         let interval = (out.checkpoint_interval_s > 0.0)
             .then(|| Duration::from_secs_f64(out.checkpoint_interval_s));
         let mut last_checkpoint = Instant::now();
+        let opts = self.opts;
         let interrupted = || {
-            self.opts
-                .interrupt
+            opts.interrupt
                 .as_ref()
                 .is_some_and(|f| f.load(Ordering::Relaxed))
         };
@@ -495,7 +516,9 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 t_s: p.time_s,
             });
         }
-        let wall_s = self.wall_before_s + started.elapsed().as_secs_f64();
+        let elapsed_s = started.elapsed().as_secs_f64();
+        let wall_s = self.wall_before_s + elapsed_s;
+        self.record_piece(sim.progress().step, elapsed_s)?;
         let summary = self.summarise(&sim, e_pi, wall_s)?;
         self.dir.write_summary(&summary)?;
         let p = sim.progress();
@@ -511,16 +534,17 @@ impl<'a, S: SceneSpec> Run<'a, S> {
     /// Write a checkpoint of the solver and of the runner state `c` (with the rows and time
     /// step samples recorded so far) and keep the newest [`CHECKPOINTS_KEPT`].
     fn checkpoint<M: Simulation + Checkpoint>(
-        &self,
+        &mut self,
         sim: &M,
         c: &Cadences,
         e_pi: f64,
         started: Instant,
     ) -> Result<(), RunError> {
+        let elapsed_s = started.elapsed().as_secs_f64();
         let mut w = CheckpointWriter::new();
         w.section("runner");
         w.value(e_pi);
-        w.value(self.wall_before_s + started.elapsed().as_secs_f64());
+        w.value(self.wall_before_s + elapsed_s);
         w.value(c.frames);
         w.value(c.probes);
         w.array(&self.rows);
@@ -545,7 +569,15 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 dir: self.dir.root().to_path_buf(),
                 source,
             })?;
-        Ok(())
+        self.record_piece(step, elapsed_s)
+    }
+
+    /// This process's piece ends, for now, at `step` after `elapsed_s`: rewrite pieces.csv.
+    fn record_piece(&mut self, step: u64, elapsed_s: f64) -> Result<(), RunError> {
+        if let Some(this) = self.pieces.last_mut() {
+            (this.to_step, this.wall_seconds) = (step, elapsed_s);
+        }
+        Ok(self.dir.write_pieces(&self.pieces)?)
     }
 
     /// Read back what [`checkpoint`](Self::checkpoint) wrote before the solver's state;

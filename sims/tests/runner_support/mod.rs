@@ -378,15 +378,20 @@ impl<M: Checkpoint> Checkpoint for InterruptAt<M> {
     }
 }
 
-/// Every file of a run directory (relative path → bytes), checkpoints and status left
-/// out, and summary.json without `wall_seconds` and `threads` (which may differ).
+/// Every file of a run directory (relative path → bytes), checkpoints, status and the
+/// pieces ledger left out, and summary.json without `wall_seconds` and `threads` (which may
+/// differ).
 pub fn dir_files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     let mut out = std::collections::BTreeMap::new();
     for sub in ["", "frames"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap() {
             let e = e.unwrap();
             let name = e.file_name().into_string().unwrap();
-            if e.path().is_dir() || name == "status.json" || name.starts_with('.') {
+            if e.path().is_dir()
+                || name == "status.json"
+                || name == "pieces.csv"
+                || name.starts_with('.')
+            {
                 continue;
             }
             let rel = if sub.is_empty() {
