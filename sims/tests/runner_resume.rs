@@ -36,8 +36,29 @@ fn steps_of(dir: &Path) -> Vec<u64> {
     list_checkpoints(dir).into_iter().map(|(s, _)| s).collect()
 }
 
-/// Run `scene` with `build` in `dir`, interrupted (as by SIGINT) when the solver reaches
-/// step `at`; returns the interrupt's error.
+/// `build`, wrapped so that the run is interrupted (as by SIGINT) when the solver reaches
+/// step `at`, and the options that carry the interrupt flag.
+fn interrupting<S, M>(
+    build: impl Fn(&S) -> Result<M, SetupError> + Send + Sync,
+    threads: usize,
+    at: u64,
+) -> (
+    impl Fn(&S) -> Result<InterruptAt<M>, SetupError> + Send + Sync,
+    RunOptions,
+) {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    let wrapped = move |s: &S| {
+        build(s).map(|inner| InterruptAt {
+            inner,
+            at,
+            flag: f.clone(),
+        })
+    };
+    (wrapped, opts(threads, Some(flag)))
+}
+
+/// Run `scene` with `build` in `dir`, interrupted at step `at`; returns the interrupt's error.
 fn interrupted<S, M>(
     scene: &S,
     build: impl Fn(&S) -> Result<M, SetupError> + Send + Sync,
@@ -49,16 +70,8 @@ where
     S: SceneSpec,
     M: Simulation + Checkpoint,
 {
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = flag.clone();
-    let wrapped = move |s: &S| {
-        build(s).map(|inner| InterruptAt {
-            inner,
-            at,
-            flag: f.clone(),
-        })
-    };
-    run_scene(scene, wrapped, dir, &opts(threads, Some(flag))).unwrap_err()
+    let (wrapped, o) = interrupting(build, threads, at);
+    run_scene(scene, wrapped, dir, &o).unwrap_err()
 }
 
 fn toy_with_checkpoints(every: u64) -> ToyScene {
@@ -162,16 +175,8 @@ fn the_pieces_ledger_adds_up_to_the_wall_seconds_of_a_resumed_run() {
 
 /// Resume the run in `dir` and interrupt it again at step `at`.
 fn interrupted_resume(scene: &ToyScene, dir: &Path, at: u64) {
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = flag.clone();
-    let build = move |s: &ToyScene| {
-        ToySim::new(s).map(|inner| InterruptAt {
-            inner,
-            at,
-            flag: f.clone(),
-        })
-    };
-    let e = resume_scene(scene, build, dir, &opts(1, Some(flag))).unwrap_err();
+    let (build, o) = interrupting(ToySim::new, 1, at);
+    let e = resume_scene(scene, build, dir, &o).unwrap_err();
     assert!(
         matches!(e, RunError::Interrupted { step, .. } if step == at),
         "{e}"
