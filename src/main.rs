@@ -10,7 +10,7 @@ mod cli;
 /// Closed-form theory of the final deposit (paper Eqs. 19–26), SPH and DEM simulations
 /// from scene files, and SVG/HTML comparison reports.
 #[derive(Parser, Debug)]
-#[command(name = "talus", version, about, long_about = None, propagate_version = true)]
+#[command(name = "talus", version = env!("TALUS_BUILD"), about, long_about = None, propagate_version = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -5,7 +5,6 @@
 //! unwritable run directory.
 #![cfg(unix)]
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
@@ -56,40 +55,43 @@ fn status(dir: &Path) -> String {
     v["status"].as_str().unwrap_or("").to_string()
 }
 
-/// Every output file (checkpoints, status.json and pieces.csv left out); summary.json without the two
-/// keys that may differ.
-fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    for sub in ["", "frames"] {
-        for e in std::fs::read_dir(dir.join(sub)).unwrap() {
-            let e = e.unwrap();
-            let name = e.file_name().into_string().unwrap();
-            if e.path().is_dir()
-                || name == "status.json"
-                || name == "pieces.csv"
-                || name.starts_with('.')
-            {
-                continue;
-            }
-            let mut bytes = std::fs::read(e.path()).unwrap();
-            if name == "summary.json" {
-                let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-                v["wall_seconds"] = serde_json::Value::Null;
-                v["threads"] = serde_json::Value::Null;
-                bytes = serde_json::to_vec_pretty(&v).unwrap();
-            }
-            out.insert(format!("{sub}/{name}"), bytes);
-        }
-    }
-    out
+#[path = "../sims/tests/runner_support/run_dir.rs"]
+mod run_dir;
+
+/// Every output file alike (checkpoints, status.json and pieces.csv left out; summary.json
+/// without the two keys that may differ), and a summary among them.
+fn assert_same(a: &Path, b: &Path) {
+    assert!(
+        a.join("summary.json").exists(),
+        "{} has no summary",
+        a.display()
+    );
+    run_dir::assert_same_files(a, b);
 }
 
-fn assert_same(a: &Path, b: &Path) {
-    let (fa, fb) = (files(a), files(b));
-    assert_eq!(fa.keys().collect::<Vec<_>>(), fb.keys().collect::<Vec<_>>());
-    assert!(fa.contains_key("/summary.json"), "{fa:?}");
-    for (k, v) in &fa {
-        assert!(v == &fb[k], "{k} differs");
+/// The build column of pieces.csv, a row a piece.
+fn ledger_builds(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("pieces.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap().rsplit(',').next(), Some("build"));
+    lines
+        .map(|l| l.rsplit(',').next().unwrap().to_string())
+        .collect()
+}
+
+/// A piece's build names this binary: this package's version and, in a git checkout, the
+/// commit checked out.
+fn assert_this_build(b: &str) {
+    assert!(b.starts_with(env!("CARGO_PKG_VERSION")), "{b}");
+    let commit = Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    if let Some(c) = commit {
+        assert!(b.contains(&format!("({c}")), "{b} is not built from {c}");
     }
 }
 
@@ -177,6 +179,9 @@ fn sigkill_at_a_random_moment_then_resume_gives_the_same_bytes() {
         assert!(o.status.success(), "{}", stderr(&o));
         assert_eq!(status(&b), "complete");
         assert_same(&a, &b);
+        // The killed piece's row may be missing (killed between checkpoint and ledger),
+        // then filled in as unrecorded; the resumed piece is always this binary's.
+        assert_this_build(ledger_builds(&b).last().unwrap());
         return;
     }
     panic!("the run always finished before it could be killed");
@@ -206,6 +211,9 @@ fn sigint_writes_a_checkpoint_says_how_to_resume_and_resumes_to_the_same_bytes()
     let o = resume(&b, "2");
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same(&a, &b);
+    let builds = ledger_builds(&b);
+    assert_eq!(builds.len(), 2, "{builds:?}");
+    builds.iter().for_each(|b| assert_this_build(b));
 }
 
 #[test]

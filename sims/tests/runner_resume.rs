@@ -10,7 +10,8 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use runner_support::{assert_same_files, temp_dir, toy_scene, InterruptAt, ToyScene, ToySim};
+use runner_support::run_dir::assert_same_files;
+use runner_support::{temp_dir, toy_scene, InterruptAt, ToyScene, ToySim};
 use talus_sims::dem::{DemScene, DemSimulation};
 use talus_sims::output::checkpoint::list_checkpoints;
 use talus_sims::output::pieces::parse_pieces_csv;
@@ -25,6 +26,7 @@ fn opts(threads: usize, flag: Option<Arc<AtomicBool>>) -> RunOptions {
         quiet: true,
         scene_name: "toy".into(),
         interrupt: flag,
+        build: "test".into(),
     }
 }
 

@@ -70,6 +70,8 @@ pub fn main(args: Args) -> CliResult {
         // A resumed run takes its name from the checkpoint.
         scene_name: args.scene.as_deref().map(file_stem).unwrap_or_default(),
         interrupt: Some(interrupt),
+        // Version and commit (build.rs), for the ledger of pieces.
+        build: env!("TALUS_BUILD").into(),
     };
     let result = dispatch(
         source.method()?,

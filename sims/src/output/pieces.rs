@@ -3,7 +3,7 @@
 //! `summary.json`'s `wall_seconds` adds up the pieces of a run resumed with `--resume`; the
 //! ledger says what each piece ran on, so a cost measured over several machines (a batch
 //! system's time limit, a session that ends) can be read piece by piece: steps, seconds, the
-//! CPU model and the thread count.
+//! CPU model, the thread count and the build of talus that ran it.
 
 use std::fmt::Write;
 
@@ -20,9 +20,14 @@ pub struct Piece {
     pub cpu: String,
     /// When the piece started, in seconds since the Unix epoch (0: unrecorded).
     pub started_unix_s: u64,
+    /// The build of talus that ran it ([`RunOptions::build`](crate::runner::RunOptions::build):
+    /// version and commit); `unrecorded` for a gap or a row of a ledger from before this column.
+    pub build: String,
 }
 
-const HEADER: &str = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s";
+const HEADER: &str = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s,build";
+/// The ledger's header before the `build` column (2026-12-17); such ledgers are still read.
+const HEADER_V1: &str = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s";
 
 /// pieces.csv text: a header and one row a piece, oldest first.
 pub fn pieces_csv(pieces: &[Piece]) -> String {
@@ -30,30 +35,38 @@ pub fn pieces_csv(pieces: &[Piece]) -> String {
     for p in pieces {
         let _ = writeln!(
             s,
-            "{},{},{:.3},{},{},{}",
+            "{},{},{:.3},{},{},{},{}",
             p.from_step,
             p.to_step,
             p.wall_seconds,
             p.threads,
-            p.cpu.replace([',', '\n', '\r'], ";"),
-            p.started_unix_s
+            field(&p.cpu),
+            p.started_unix_s,
+            field(&p.build)
         );
     }
     s
 }
 
-/// Parse pieces.csv; `None` for a file that is not one (a resume then records the earlier
-/// pieces as one unrecorded gap rather than trust it).
+/// A free-text column: no separators or line breaks.
+fn field(s: &str) -> String {
+    s.replace([',', '\n', '\r'], ";")
+}
+
+/// Parse pieces.csv, of either header; `None` for a file that is not one (a resume then
+/// records the earlier pieces as one unrecorded gap rather than trust it).
 pub fn parse_pieces_csv(text: &str) -> Option<Vec<Piece>> {
     let mut lines = text.lines();
-    if lines.next()? != HEADER {
-        return None;
-    }
+    let columns = match lines.next()? {
+        HEADER => 7,
+        HEADER_V1 => 6,
+        _ => return None,
+    };
     lines
         .filter(|l| !l.is_empty())
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            if f.len() != 6 {
+            if f.len() != columns {
                 return None;
             }
             Some(Piece {
@@ -63,6 +76,7 @@ pub fn parse_pieces_csv(text: &str) -> Option<Vec<Piece>> {
                 threads: f[3].parse().ok()?,
                 cpu: f[4].to_string(),
                 started_unix_s: f[5].parse().ok()?,
+                build: f.get(6).unwrap_or(&"unrecorded").to_string(),
             })
         })
         .collect()
@@ -89,6 +103,7 @@ pub fn pieces_before(recorded: Option<Vec<Piece>>, step: u64, wall_before_s: f64
             threads: 0,
             cpu: "unrecorded".into(),
             started_unix_s: 0,
+            build: "unrecorded".into(),
         });
     }
     kept
@@ -120,6 +135,7 @@ mod tests {
             threads: 2,
             cpu: "Some CPU @ 2.60GHz".into(),
             started_unix_s: 1_800_000_000,
+            build: "0.1.0 (0123456789ab)".into(),
         }
     }
 
@@ -130,17 +146,56 @@ mod tests {
     }
 
     #[test]
-    fn commas_in_a_cpu_name_do_not_break_the_columns() {
+    fn commas_in_a_cpu_name_or_build_do_not_break_the_columns() {
         let mut p = piece(0, 1, 1.0);
         p.cpu = "A, B".into();
+        p.build = "x,\ny".into();
         let back = parse_pieces_csv(&pieces_csv(&[p])).unwrap();
-        assert_eq!(back[0].cpu, "A; B");
+        assert_eq!(
+            (back[0].cpu.as_str(), back[0].build.as_str()),
+            ("A; B", "x;;y")
+        );
+    }
+
+    #[test]
+    fn a_ledger_from_before_the_build_column_is_read_with_its_builds_unrecorded() {
+        // Written by the code of 2026-12-13 to 12-17 (docs/measured/*/pieces.csv).
+        let old = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s\n\
+                   0,29778,1434.580,2,Intel(R) Xeon(R) Processor @ 2.60GHz,1797545258\n";
+        let p = parse_pieces_csv(old).unwrap();
+        assert_eq!(p.len(), 1);
+        assert_eq!((p[0].from_step, p[0].to_step, p[0].threads), (0, 29778, 2));
+        assert_eq!(p[0].wall_seconds, 1434.58);
+        assert_eq!(p[0].build, "unrecorded");
+        // A resume appends its own piece and rewrites the ledger with the new header.
+        let mut all = pieces_before(Some(p), 29778, 1434.58);
+        assert_eq!(
+            all.len(),
+            1,
+            "the recorded piece accounts for the checkpoint"
+        );
+        all.push(piece(29778, 40000, 500.0));
+        let text = pieces_csv(&all);
+        assert!(text.starts_with(&format!("{HEADER}\n")));
+        assert_eq!(parse_pieces_csv(&text), Some(all));
+        // Six fields under the new header (or seven under the old) is not a ledger.
+        assert_eq!(
+            parse_pieces_csv(&format!("{HEADER}\n0,1,1.0,2,c,0\n")),
+            None
+        );
+        assert_eq!(
+            parse_pieces_csv(&format!("{HEADER_V1}\n0,1,1.0,2,c,0,b\n")),
+            None
+        );
     }
 
     #[test]
     fn a_foreign_file_is_not_a_ledger() {
         assert_eq!(parse_pieces_csv("step,t_s\n1,2\n"), None);
-        assert_eq!(parse_pieces_csv(&format!("{HEADER}\n1,2,x,2,c,0\n")), None);
+        assert_eq!(
+            parse_pieces_csv(&format!("{HEADER}\n1,2,x,2,c,0,b\n")),
+            None
+        );
     }
 
     #[test]

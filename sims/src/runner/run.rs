@@ -39,7 +39,7 @@ pub const CHECKPOINTS_KEPT: usize = 2;
 pub const DT_FLOOR_FRACTION: f64 = 1e-3;
 
 /// Run-time options (they never change the bits of the result).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Worker threads of the rayon pool the solver runs in; 0: rayon's default (all cores).
     pub threads: usize,
@@ -50,6 +50,21 @@ pub struct RunOptions {
     /// Set (by a SIGINT/SIGTERM handler) to stop at the next step with a checkpoint and
     /// status "interrupted".
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// What built the running binary, for each piece of `pieces.csv` (the CLI passes its
+    /// version and git commit, so a run made in pieces says which code made each).
+    pub build: String,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            threads: 0,
+            quiet: false,
+            scene_name: String::new(),
+            interrupt: None,
+            build: format!("talus-sims {}", env!("CARGO_PKG_VERSION")),
+        }
+    }
 }
 
 /// Why a run did not complete. Every variant has already been recorded in `status.json`
@@ -348,6 +363,7 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 started_unix_s: std::time::SystemTime::now()
                     .duration_since(std::time::UNIX_EPOCH)
                     .map_or(0, |d| d.as_secs()),
+                build: opts.build.clone(),
             }],
             scene_name: scene
                 .header()
