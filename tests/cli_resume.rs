@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
+use talus_sims::output::pieces::parse_pieces_csv;
+
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/scenes/quick-sph-release-a2.toml"
@@ -72,11 +74,8 @@ fn assert_same(a: &Path, b: &Path) {
 /// The build column of pieces.csv, a row a piece.
 fn ledger_builds(dir: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join("pieces.csv")).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap().rsplit(',').next(), Some("build"));
-    lines
-        .map(|l| l.rsplit(',').next().unwrap().to_string())
-        .collect()
+    let pieces = parse_pieces_csv(&text).unwrap_or_else(|| panic!("not a ledger: {text}"));
+    pieces.into_iter().map(|p| p.build).collect()
 }
 
 /// A piece's build names this binary: this package's version and, in a git checkout, the
