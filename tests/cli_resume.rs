@@ -242,3 +242,43 @@ fn resume_refuses_what_it_cannot_resume_and_bad_directories_are_named() {
         "{e}"
     );
 }
+
+/// SIGTERM during a DEM pour (before the first step; minutes for the paper's columns) is not
+/// ignored: the run gives up within a few hundred pour steps with exit code 130 and says that
+/// the next start pours again. The cache is off so that a cached packing cannot skip the pour.
+#[test]
+fn sigterm_during_a_dem_pour_exits_130_and_says_the_pour_restarts() {
+    let out = temp("pour");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper-dem-a1.toml");
+    let mut child = talus()
+        .args(["run", scene, "--out"])
+        .arg(&out)
+        .args(["--set", "packing.cache=false", "--threads", "1", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // scene.toml is written after the signal handlers are installed and before the pour.
+    let start = Instant::now();
+    while !out.join("scene.toml").exists() && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(child.try_wait().unwrap().is_none(), "the pour ended early");
+    signal(&child, "-TERM");
+    let sent = Instant::now();
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    assert!(e.contains("interrupted during the pour"), "{e}");
+    assert!(e.contains("pours again"), "{e}");
+    // 200 pour steps of ~22,000 grains on one thread take well under a second.
+    assert!(
+        sent.elapsed() < Duration::from_secs(20),
+        "{:?}",
+        sent.elapsed()
+    );
+    // Not "interrupted": there is no checkpoint to resume from.
+    assert_eq!(status(&out), "failed");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -139,3 +139,46 @@ fn check_json_reports_the_cost_and_the_paper_particle_counts() {
         assert_eq!(v["estimated_particle_steps"].as_f64().unwrap(), n * steps);
     }
 }
+
+/// A DEM run says what its pour gave before the collapse: the grain count, which must be
+/// that of the first frame, and the bulk porosity, which for these monodisperse grains must
+/// be 1 − N (π d³/6) / (π r_i² h_i) of that count.
+#[test]
+fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = std::env::temp_dir().join(format!("talus-cli-pour-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = talus(&[
+        "run",
+        &format!("{root}/scenes/quick-dem-a2.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "stop.max_time_s=1e-5",
+        "--threads",
+        "1",
+    ]);
+    let e = stderr(&o);
+    let line = e
+        .lines()
+        .find(|l| l.starts_with("packing: "))
+        .unwrap_or_else(|| panic!("no packing line in: {e}"));
+    let words: Vec<&str> = line.split([' ', ',']).filter(|w| !w.is_empty()).collect();
+    let before = |w: &str| words[words.iter().position(|x| *x == w).unwrap() - 1];
+    let grains: usize = before("grains").parse().unwrap();
+    let bulk: f64 = before("bulk").parse().unwrap();
+    let interior: f64 = before("interior").parse().unwrap();
+    assert!(line.ends_with("(target 0.42)"), "{line}");
+    let vtu = std::fs::read_to_string(out.join("frames/frame_00000.vtu")).unwrap();
+    assert!(
+        vtu.contains(&format!("NumberOfPoints=\"{grains}\"")),
+        "{line}"
+    );
+    let (d, r_i) = (1.2e-3_f64, 5.68e-3_f64);
+    let h_i = 2.0 * r_i;
+    let expected = 1.0 - grains as f64 * d.powi(3) / 6.0 / (r_i * r_i * h_i);
+    assert!((bulk - expected).abs() < 6e-4, "{line}: bulk {expected:.4}");
+    // A pour is neither a crystal nor a gas.
+    assert!((0.3..0.6).contains(&interior), "{line}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -98,6 +98,9 @@ pub struct SetupOptions {
     /// The run directory, where DEM keeps its own copy of the settled packing, so that
     /// `talus run --resume` never pours again, whatever the cache holds (`None`: no copy).
     pub run_dir: Option<std::path::PathBuf>,
+    /// Set by Ctrl-C or SIGTERM: a long setup (a DEM pour of minutes) gives up with an error
+    /// at the next check instead of ignoring the first signal (`None`: never).
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// `talus bench sph|dem` options.

@@ -36,6 +36,7 @@ fn quick_dem_a055_deposit() {
     let t0 = std::time::Instant::now();
     let opts = SetupOptions {
         run_dir: None,
+        interrupt: None,
         cache_dir: Some(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("talus-cache")),
     };
     let mut sim = DemSimulation::new(&s, &opts).unwrap();

@@ -196,6 +196,7 @@ fn pluviated_column_porosity_and_cache() {
     let opts = SetupOptions {
         cache_dir: Some(dir.clone()),
         run_dir: None,
+        interrupt: None,
     };
     let a = DemSimulation::new(
         &s,
@@ -223,6 +224,7 @@ fn pluviated_column_porosity_and_cache() {
         &SetupOptions {
             cache_dir: Some(empty.clone()),
             run_dir: Some(run),
+            interrupt: None,
         },
     )
     .unwrap();

@@ -4,7 +4,9 @@
 //!
 //! Ctrl-C (SIGINT) or SIGTERM: the run stops at the end of its current step, writes a
 //! checkpoint, sets status "interrupted" and exits with code 130, saying how to resume; a
-//! second Ctrl-C exits at once (the last checkpoint stays).
+//! second Ctrl-C exits at once (the last checkpoint stays). During a DEM pour, which comes
+//! before the first step and is not checkpointed, the run gives up within 200 pour steps with
+//! the same exit code, and the next start pours again.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -69,7 +71,7 @@ pub fn main(args: Args) -> CliResult {
         quiet: args.quiet,
         // A resumed run takes its name from the checkpoint.
         scene_name: args.scene.as_deref().map(file_stem).unwrap_or_default(),
-        interrupt: Some(interrupt),
+        interrupt: Some(interrupt.clone()),
         // Version and commit (build.rs), for the ledger of pieces.
         build: env!("TALUS_BUILD").into(),
     };
@@ -85,6 +87,11 @@ pub fn main(args: Args) -> CliResult {
         Err(e) => {
             if let Some(RunError::Interrupted { .. }) = e.downcast_ref::<RunError>() {
                 eprintln!("{e}");
+                std::process::exit(EXIT_INTERRUPTED);
+            }
+            // Interrupted before the first step (during a pour): same exit code.
+            if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
+                eprintln!("error: {e}");
                 std::process::exit(EXIT_INTERRUPTED);
             }
             return Err(e);
@@ -128,6 +135,7 @@ fn dispatch(
 ) -> Result<Summary, Box<dyn std::error::Error>> {
     let setup = SetupOptions {
         run_dir: Some(out.to_path_buf()),
+        interrupt: opts.interrupt.clone(),
         ..Default::default()
     };
     match (method, resume) {
@@ -137,7 +145,14 @@ fn dispatch(
         // Settling is overwritten by the checkpoint: skip it.
         (Method::Sph, true) => run_as(source, out, opts, true, SphSimulation::for_resume),
         (Method::Dem, _) => run_as(source, out, opts, resume, |s: &DemScene| {
-            DemSimulation::new(s, &setup)
+            let sim = DemSimulation::new(s, &setup)?;
+            // The pour decides the grain count and porosity (the paper's n = 0.42): say what
+            // it gave, against the target, before hours of collapse.
+            if !opts.quiet {
+                let target = s.packing.porosity_target;
+                eprintln!("{} (target {target})", sim.packing_report());
+            }
+            Ok(sim)
         }),
     }
 }

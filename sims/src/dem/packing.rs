@@ -28,6 +28,7 @@ use super::vec3::V3;
 use crate::sim::SetupError;
 use crate::walls::{Cylinder, Motion};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A settled column.
 #[derive(Debug, Clone, PartialEq)]
@@ -159,7 +160,7 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
 }
 
 /// Rain and settle the scene's column (no cache).
-pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
+pub fn pluviate(s: &DemScene, interrupt: Option<&AtomicBool>) -> Result<Packing, SetupError> {
     let m = &s.material;
     let (r_i, h_i) = (s.geometry.r_i_m, s.geometry.h_i_m());
     let mut rng = SplitMix64::new(s.scene.seed);
@@ -223,6 +224,14 @@ pub fn pluviate(s: &DemScene) -> Result<Packing, SetupError> {
         for _ in 0..check_every {
             sol.step()
                 .map_err(|e| SetupError(format!("pluviation failed: {e}")))?;
+        }
+        // The pour is not checkpointed (it is cached once settled): an interrupt abandons it.
+        if interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Err(SetupError(format!(
+                "interrupted during the pour at t = {:.4} s simulated; the pour is not checkpointed, \
+                 so the next start pours again",
+                sol.time
+            )));
         }
         if sol.time > t_fall {
             let ke = sol.kinetic_j() + sol.kinetic_rot_j().unwrap_or(0.0);
@@ -304,6 +313,7 @@ pub fn settled_column(
     s: &DemScene,
     dir: Option<&Path>,
     run_dir: Option<&Path>,
+    interrupt: Option<&AtomicBool>,
 ) -> Result<Packing, SetupError> {
     let name = format!("dem-packing-{}.bin", cache_key(s));
     let copy = run_dir.map(|d| d.join(&name));
@@ -314,7 +324,7 @@ pub fn settled_column(
     let p = match &path {
         Some(path) if path.exists() => read_cache(path)?,
         _ => {
-            let p = pluviate(s)?;
+            let p = pluviate(s, interrupt)?;
             if let Some(path) = &path {
                 write_cache(path, &p)?;
             }

@@ -24,6 +24,25 @@ pub struct PackingReport {
     pub settle_time_s: f64,
 }
 
+/// One line for the run log: how the pour came out against the scene's target porosity.
+impl std::fmt::Display for PackingReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "packing: {} grains, porosity {:.3} bulk (walls, floor and top layers included), \
+             {:.3} interior (one grain in from them), {}",
+            self.grains,
+            self.porosity.bulk,
+            self.porosity.interior,
+            if self.from_cache {
+                "from the cache".to_string()
+            } else {
+                format!("poured in {:.3} s simulated", self.settle_time_s)
+            }
+        )
+    }
+}
+
 #[derive(Debug)]
 pub struct DemSimulation {
     solver: Solver,
@@ -39,7 +58,12 @@ impl DemSimulation {
         scene
             .validate()
             .map_err(|e| SetupError(format!("invalid scene: {e}")))?;
-        let p = packing::settled_column(scene, opts.cache_dir.as_deref(), opts.run_dir.as_deref())?;
+        let p = packing::settled_column(
+            scene,
+            opts.cache_dir.as_deref(),
+            opts.run_dir.as_deref(),
+            opts.interrupt.as_deref(),
+        )?;
         Self::from_packing(scene, p)
     }
 
