@@ -177,6 +177,7 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     let (d, r_i) = (1.2e-3_f64, 5.68e-3_f64);
     let h_i = 2.0 * r_i;
     let expected = 1.0 - grains as f64 * d.powi(3) / 6.0 / (r_i * r_i * h_i);
+    // The log prints three decimals: half a unit of the last (5e-4) plus slack.
     assert!((bulk - expected).abs() < 6e-4, "{line}: bulk {expected:.4}");
     // A pour is neither a crystal nor a gas.
     assert!((0.3..0.6).contains(&interior), "{line}");
