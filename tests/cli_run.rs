@@ -140,7 +140,7 @@ fn check_json_reports_the_cost_and_the_paper_particle_counts() {
     }
 }
 
-/// A DEM run says what its pour gave before the collapse: the grain count, which must be
+/// A DEM run shows its pour advancing, then says what the pour gave before the collapse: the grain count, which must be
 /// that of the first frame, and the bulk porosity, which for these monodisperse grains must
 /// be 1 − N (π d³/6) / (π r_i² h_i) of that count.
 #[test]
@@ -148,21 +148,35 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = std::env::temp_dir().join(format!("talus-cli-pour-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let o = talus(&[
-        "run",
-        &format!("{root}/scenes/quick-dem-a2.toml"),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "stop.max_time_s=1e-5",
-        "--threads",
-        "1",
-    ]);
+    // An empty cache of its own, so that it pours (and says so) whatever ran before.
+    let cache = out.with_extension("cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let o = Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args([
+            "run",
+            &format!("{root}/scenes/quick-dem-a2.toml"),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "stop.max_time_s=1e-5",
+            "--threads",
+            "1",
+        ])
+        .env("TALUS_CACHE", &cache)
+        .output()
+        .unwrap();
     let e = stderr(&o);
     let line = e
         .lines()
         .find(|l| l.starts_with("packing: "))
         .unwrap_or_else(|| panic!("no packing line in: {e}"));
+    // The pour's first settle check is logged before the packing's report.
+    let pour = e
+        .lines()
+        .position(|l| l.starts_with("[pour ") && l.contains(" grains, t = "))
+        .unwrap_or_else(|| panic!("no pour progress in: {e}"));
+    assert!(pour < e.lines().position(|l| l == line).unwrap(), "{e}");
+    assert!(line.contains("poured in"), "{line}");
     let words: Vec<&str> = line.split([' ', ',']).filter(|w| !w.is_empty()).collect();
     let before = |w: &str| words[words.iter().position(|x| *x == w).unwrap() - 1];
     let grains: usize = before("grains").parse().unwrap();
@@ -182,4 +196,5 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     // A pour is neither a crystal nor a gas.
     assert!((0.3..0.6).contains(&interior), "{line}");
     let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&cache);
 }

@@ -101,6 +101,9 @@ pub struct SetupOptions {
     /// Set by Ctrl-C or SIGTERM: a long setup (a DEM pour of minutes) gives up with an error
     /// at the next check instead of ignoring the first signal (`None`: never).
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// A DEM pour (minutes to half an hour, silent otherwise) prints a line to stderr at its
+    /// first settle check and then every this much wall time (`None`: nothing).
+    pub pour_log_every: Option<std::time::Duration>,
 }
 
 /// `talus bench sph|dem` options.

@@ -38,6 +38,7 @@ fn quick_dem_a055_deposit() {
         run_dir: None,
         interrupt: None,
         cache_dir: Some(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("talus-cache")),
+        pour_log_every: None,
     };
     let mut sim = DemSimulation::new(&s, &opts).unwrap();
     let r_i = s.geometry.r_i_m;

@@ -177,6 +177,54 @@ fn hard_cases_are_stable() {
 
 use talus_sims::dem::DemScene;
 
+/// What a pour reports at its settle checks: one every 200 steps, and at the first, while
+/// the grains still fall free from the lattice (gaps of 0.1 d, none within 0.04 d of the
+/// floor), E_k = ½ M g² t² with M = N ρ π d³/6; the pour ends at the first check that is
+/// settled (t > t_fall and E_k < f E_P), which is the last one seen.
+#[test]
+fn a_pour_reports_each_settle_check() {
+    let d = 1e-3;
+    let s = scene(
+        d,
+        4e-3,
+        0.5,
+        "[packing]\nfriction_deg = 6.0\nsettle_ke_fraction = 1e-3\nmax_settle_time_s = 0.3\n",
+    );
+    let mut seen = Vec::new();
+    let p = talus_sims::dem::packing::pluviate(&s, None, &mut |st| seen.push(*st)).unwrap();
+    let last = *seen.last().unwrap();
+    assert!(last.settled(), "{last:?}");
+    assert!(seen[..seen.len() - 1].iter().all(|st| !st.settled()));
+    assert_eq!(p.settle_time_s, last.time_s);
+    let dt = s.dt_s();
+    for (k, st) in seen.iter().enumerate() {
+        let t = (k + 1) as f64 * 200.0 * dt;
+        assert!(
+            (st.time_s - t).abs() < 1e-9 * t,
+            "check {k}: {} vs {t}",
+            st.time_s
+        );
+        assert_eq!(st.t_fall_s, last.t_fall_s);
+    }
+    let first = seen[0];
+    let g = talus_sims::dem::scene::G;
+    let fall = 0.5 * g * first.time_s.powi(2);
+    assert!(
+        fall < 0.04 * d,
+        "the first check is not in free fall: {fall:e} m"
+    );
+    let m = first.grains as f64 * 2650.0 * std::f64::consts::PI / 6.0 * d.powi(3);
+    let free = 0.5 * m * (g * first.time_s).powi(2);
+    assert!(
+        (first.kinetic_j - free).abs() < 1e-6 * free,
+        "{} vs {free}",
+        first.kinetic_j
+    );
+    assert!(first
+        .line(0.0)
+        .contains(&format!("{} grains", first.grains)));
+}
+
 /// Pluviation: the same seed gives the same packing, the second setup reads the cache (and
 /// a third, with an empty cache, the run directory's copy), and the settled interior
 /// porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).
@@ -197,6 +245,7 @@ fn pluviated_column_porosity_and_cache() {
         cache_dir: Some(dir.clone()),
         run_dir: None,
         interrupt: None,
+        pour_log_every: None,
     };
     let a = DemSimulation::new(
         &s,
@@ -225,6 +274,7 @@ fn pluviated_column_porosity_and_cache() {
             cache_dir: Some(empty.clone()),
             run_dir: Some(run),
             interrupt: None,
+            pour_log_every: None,
         },
     )
     .unwrap();

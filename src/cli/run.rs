@@ -136,6 +136,7 @@ fn dispatch(
     let setup = SetupOptions {
         run_dir: Some(out.to_path_buf()),
         interrupt: opts.interrupt.clone(),
+        pour_log_every: (!opts.quiet).then_some(std::time::Duration::from_secs(10)),
         ..Default::default()
     };
     match (method, resume) {

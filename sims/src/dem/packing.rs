@@ -41,6 +41,48 @@ pub struct Packing {
     pub settle_time_s: f64,
 }
 
+/// Where a pour stands, at each of its settle checks (every 200 steps): what a user watching a
+/// pour of half an hour needs to see that it advances and how far it is from settling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PourStatus {
+    /// Grains poured (the overfilled count, before the top is levelled).
+    pub grains: usize,
+    /// Simulated time [s].
+    pub time_s: f64,
+    /// The pour cannot settle before this time [s]: 1.5 × the fall from the top of the lattice.
+    pub t_fall_s: f64,
+    /// E_k + E_rot [J].
+    pub kinetic_j: f64,
+    /// E_P above the floor [J].
+    pub potential_j: f64,
+    /// It settles once `time_s > t_fall_s` and E_k < this × E_P.
+    pub settle_ke_fraction: f64,
+    /// It fails past this simulated time [s].
+    pub max_settle_time_s: f64,
+}
+
+impl PourStatus {
+    /// Whether this check ends the pour (the product, not the ratio: the test of every
+    /// earlier pour, so that no cached packing moves).
+    pub fn settled(&self) -> bool {
+        self.time_s > self.t_fall_s && self.kinetic_j < self.settle_ke_fraction * self.potential_j
+    }
+
+    /// One log line, `wall_s` seconds into the pour.
+    pub fn line(&self, wall_s: f64) -> String {
+        format!(
+            "[pour {wall_s:>7.0} s] {} grains, t = {:.5} s simulated, E_k/E_P = {:.2e} \
+             (settled once t > {:.4} s and E_k/E_P < {:.1e}; fails past t = {} s)",
+            self.grains,
+            self.time_s,
+            self.kinetic_j / self.potential_j,
+            self.t_fall_s,
+            self.settle_ke_fraction,
+            self.max_settle_time_s
+        )
+    }
+}
+
 /// Porosities of a column of radius `r_i`, height `h_i`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Porosity {
@@ -159,8 +201,13 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
     1.0 - inside as f64 / total as f64
 }
 
-/// Rain and settle the scene's column (no cache).
-pub fn pluviate(s: &DemScene, interrupt: Option<&AtomicBool>) -> Result<Packing, SetupError> {
+/// Rain and settle the scene's column (no cache). `on_check` sees every settle check, the
+/// last one (settled) included; it only reads, so it cannot change the packing's bits.
+pub fn pluviate(
+    s: &DemScene,
+    interrupt: Option<&AtomicBool>,
+    on_check: &mut dyn FnMut(&PourStatus),
+) -> Result<Packing, SetupError> {
     let m = &s.material;
     let (r_i, h_i) = (s.geometry.r_i_m, s.geometry.h_i_m());
     let mut rng = SplitMix64::new(s.scene.seed);
@@ -233,11 +280,20 @@ pub fn pluviate(s: &DemScene, interrupt: Option<&AtomicBool>) -> Result<Packing,
                 sol.time
             )));
         }
-        if sol.time > t_fall {
-            let ke = sol.kinetic_j() + sol.kinetic_rot_j().unwrap_or(0.0);
-            if ke < s.packing.settle_ke_fraction * sol.potential_j() {
-                break;
-            }
+        // Two reductions over the grains per 200 steps (under 1 % of the pour's cost).
+        let ke = sol.kinetic_j() + sol.kinetic_rot_j().unwrap_or(0.0);
+        let status = PourStatus {
+            grains: sol.grains().pos.len(),
+            time_s: sol.time,
+            t_fall_s: t_fall,
+            kinetic_j: ke,
+            potential_j: sol.potential_j(),
+            settle_ke_fraction: s.packing.settle_ke_fraction,
+            max_settle_time_s: s.packing.max_settle_time_s,
+        };
+        on_check(&status);
+        if status.settled() {
+            break;
         }
         if sol.time > s.packing.max_settle_time_s {
             return Err(SetupError(format!(
@@ -314,6 +370,7 @@ pub fn settled_column(
     dir: Option<&Path>,
     run_dir: Option<&Path>,
     interrupt: Option<&AtomicBool>,
+    on_check: &mut dyn FnMut(&PourStatus),
 ) -> Result<Packing, SetupError> {
     let name = format!("dem-packing-{}.bin", cache_key(s));
     let copy = run_dir.map(|d| d.join(&name));
@@ -324,7 +381,7 @@ pub fn settled_column(
     let p = match &path {
         Some(path) if path.exists() => read_cache(path)?,
         _ => {
-            let p = pluviate(s, interrupt)?;
+            let p = pluviate(s, interrupt, on_check)?;
             if let Some(path) = &path {
                 write_cache(path, &p)?;
             }
@@ -416,6 +473,37 @@ mod tests {
         let mut u = s.clone();
         u.numerics.dt_factor *= 0.5;
         assert_ne!(cache_key(&u), key);
+    }
+
+    /// The log line says where the pour stands, in the numbers the settle test uses.
+    #[test]
+    fn a_pour_status_line_states_the_settle_test() {
+        let st = PourStatus {
+            grains: 38_923,
+            time_s: 0.0412,
+            t_fall_s: 0.0525,
+            kinetic_j: 2.5e-6,
+            potential_j: 1.0e-3,
+            settle_ke_fraction: 1e-6,
+            max_settle_time_s: 1.0,
+        };
+        assert!(!st.settled());
+        assert_eq!(
+            st.line(12.4),
+            "[pour      12 s] 38923 grains, t = 0.04120 s simulated, E_k/E_P = 2.50e-3 \
+             (settled once t > 0.0525 s and E_k/E_P < 1.0e-6; fails past t = 1 s)"
+        );
+        let late = PourStatus {
+            time_s: 0.06,
+            kinetic_j: 0.9e-9,
+            ..st
+        };
+        assert!(late.settled());
+        assert!(!PourStatus {
+            time_s: 0.05,
+            ..late
+        }
+        .settled());
     }
 
     /// A simple-cubic lattice of touching spheres has solid fraction π/6 exactly, so its

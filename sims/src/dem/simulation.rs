@@ -58,11 +58,24 @@ impl DemSimulation {
         scene
             .validate()
             .map_err(|e| SetupError(format!("invalid scene: {e}")))?;
+        let start = std::time::Instant::now();
+        let mut last: Option<std::time::Instant> = None;
+        let mut log = |st: &packing::PourStatus| {
+            let Some(every) = opts.pour_log_every else {
+                return;
+            };
+            // The settled check is followed by the packing's own report.
+            if !st.settled() && last.is_none_or(|l| l.elapsed() >= every) {
+                last = Some(std::time::Instant::now());
+                eprintln!("{}", st.line(start.elapsed().as_secs_f64()));
+            }
+        };
         let p = packing::settled_column(
             scene,
             opts.cache_dir.as_deref(),
             opts.run_dir.as_deref(),
             opts.interrupt.as_deref(),
+            &mut log,
         )?;
         Self::from_packing(scene, p)
     }
