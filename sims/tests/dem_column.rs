@@ -178,9 +178,13 @@ fn hard_cases_are_stable() {
 use talus_sims::dem::DemScene;
 
 /// What a pour reports at its settle checks: one every 200 steps, and at the first, while
-/// the grains still fall free from the lattice (gaps of 0.1 d, none within 0.04 d of the
-/// floor), E_k = ½ M g² t² with M = N ρ π d³/6; the pour ends at the first check that is
-/// settled (t > t_fall and E_k < f E_P), which is the last one seen.
+/// the grains still fall free from the lattice, E_k = ½ M g² t² with M = N ρ π d³/6; the pour
+/// ends at the first check that is settled (t > t_fall and E_k < f E_P), the last one seen.
+/// Free fall: the lattice's gaps between grains are 0.02 d or more, and its lowest layer starts
+/// 0–0.08 d above the floor (jitter ±0.04 d), while by the first check the grains have fallen
+/// only ½ g (200 Δt)² ≈ 1.5e-4 d. So a grain touches the floor only if its gap is below that
+/// (about a 0.2 % chance per grain, and no grain of this seed does; one that did would lose its
+/// share of E_k, far more than the 1e-6 allowed).
 #[test]
 fn a_pour_reports_each_settle_check() {
     let d = 1e-3;
@@ -210,8 +214,8 @@ fn a_pour_reports_each_settle_check() {
     let g = talus_sims::dem::scene::G;
     let fall = 0.5 * g * first.time_s.powi(2);
     assert!(
-        fall < 0.04 * d,
-        "the first check is not in free fall: {fall:e} m"
+        fall < 1e-3 * d,
+        "the first check comes late in the fall: {fall:e} m"
     );
     let m = first.grains as f64 * 2650.0 * std::f64::consts::PI / 6.0 * d.powi(3);
     let free = 0.5 * m * (g * first.time_s).powi(2);
