@@ -280,7 +280,8 @@ pub fn pluviate(
                 sol.time
             )));
         }
-        // Two reductions over the grains per 200 steps (under 1 % of the pour's cost).
+        // Three reductions over the grains (E_k, E_rot, E_P) per 200 steps of contact passes:
+        // well under 1 % of the pour's cost.
         let ke = sol.kinetic_j() + sol.kinetic_rot_j().unwrap_or(0.0);
         let status = PourStatus {
             grains: sol.grains().pos.len(),
