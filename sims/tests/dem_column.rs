@@ -183,8 +183,9 @@ use talus_sims::dem::DemScene;
 /// Free fall: the lattice's gaps between grains are 0.02 d or more, and its lowest layer starts
 /// 0–0.08 d above the floor (jitter ±0.04 d), while by the first check the grains have fallen
 /// only ½ g (200 Δt)² ≈ 1.5e-4 d. So a grain touches the floor only if its gap is below that
-/// (about a 0.2 % chance per grain, and no grain of this seed does; one that did would lose its
-/// share of E_k, far more than the 1e-6 allowed).
+/// (about a 0.2 % chance per grain, and no grain of this seed does; one that did would be
+/// slowed by the floor and, unless it touched only in the last steps, would take more than
+/// the 1e-6 allowed off the total).
 #[test]
 fn a_pour_reports_each_settle_check() {
     let d = 1e-3;
