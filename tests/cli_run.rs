@@ -5,11 +5,14 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+fn talus_cmd(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_talus"));
+    c.args(args);
+    c
+}
+
 fn talus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .output()
-        .unwrap()
+    talus_cmd(args).output().unwrap()
 }
 
 fn stderr(o: &Output) -> String {
@@ -140,9 +143,9 @@ fn check_json_reports_the_cost_and_the_paper_particle_counts() {
     }
 }
 
-/// A DEM run shows its pour advancing, then says what the pour gave before the collapse: the grain count, which must be
-/// that of the first frame, and the bulk porosity, which for these monodisperse grains must
-/// be 1 − N (π d³/6) / (π r_i² h_i) of that count.
+/// A DEM run shows its pour advancing, then says what the pour gave before the collapse: the
+/// grain count, which must be that of the first frame, and the bulk porosity, which for these
+/// monodisperse grains must be 1 − N (π d³/6) / (π r_i² h_i) of that count.
 #[test]
 fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     let root = env!("CARGO_MANIFEST_DIR");
@@ -151,20 +154,19 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     // An empty cache of its own, so that it pours (and says so) whatever ran before.
     let cache = out.with_extension("cache");
     let _ = std::fs::remove_dir_all(&cache);
-    let o = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args([
-            "run",
-            &format!("{root}/scenes/quick-dem-a2.toml"),
-            "--out",
-            out.to_str().unwrap(),
-            "--set",
-            "stop.max_time_s=1e-5",
-            "--threads",
-            "1",
-        ])
-        .env("TALUS_CACHE", &cache)
-        .output()
-        .unwrap();
+    let o = talus_cmd(&[
+        "run",
+        &format!("{root}/scenes/quick-dem-a2.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "stop.max_time_s=1e-5",
+        "--threads",
+        "1",
+    ])
+    .env("TALUS_CACHE", &cache)
+    .output()
+    .unwrap();
     let e = stderr(&o);
     let line = e
         .lines()
