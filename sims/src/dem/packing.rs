@@ -593,6 +593,30 @@ mod tests {
         );
     }
 
+    /// The paper presets collapse with rolling friction but pour with the per-step factor, so
+    /// they still find the packings their earlier runs poured (and docs/measured kept) under
+    /// those runs' file names.
+    #[test]
+    fn paper_presets_keep_their_packings_keys() {
+        for (text, key) in [
+            (
+                include_str!("../../../scenes/paper-dem-a0.55.toml"),
+                "1bc1f99287470174",
+            ),
+            (
+                include_str!("../../../scenes/paper-dem-a1.toml"),
+                "bd0bb820aea12fa7",
+            ),
+            (
+                include_str!("../../../scenes/paper-dem-a2.toml"),
+                "b4050a4aeee6a00e",
+            ),
+        ] {
+            let scene: DemScene = toml::from_str(text).unwrap();
+            assert_eq!(cache_key(&scene), key);
+        }
+    }
+
     /// A pour's own rotational resistance is what the key sees: a scene that pours with X and
     /// collapses with Y shares the packing of the scene that does both with X.
     #[test]
