@@ -37,6 +37,10 @@ enum Command {
     Calibrate(cli::calibrate::Args),
     /// List or clear the DEM packing cache.
     Cache(cli::cache::Args),
+    /// Write a DEM scene as input for another engine (LAMMPS).
+    Export(cli::export::Args),
+    /// Turn another engine's output (LAMMPS dumps) into a talus run directory.
+    Import(cli::import::Args),
 }
 
 fn main() {
@@ -51,6 +55,8 @@ fn main() {
         Command::Study(a) => cli::study::main(a),
         Command::Calibrate(a) => cli::calibrate::main(a),
         Command::Cache(a) => cli::cache::main(a),
+        Command::Export(a) => cli::export::main(a),
+        Command::Import(a) => cli::import::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -4,6 +4,8 @@ pub mod bench;
 pub mod cache;
 pub mod calibrate;
 pub mod check;
+pub mod export;
+pub mod import;
 pub mod report;
 pub mod reproduce;
 pub mod run;

@@ -92,6 +92,53 @@ pub fn parse(text: &str) -> Result<LammpsGrains, String> {
     })
 }
 
+/// Whether the grains `g` can start a collapse of scene `s` (`packing.source`): the scene's
+/// density (the grains' masses), diameters within `material.diameter_m` (1 ± spread) (the
+/// time step, the pair list and the deposit's bins are set by it), and every grain inside the
+/// column's cylinder and above the floor, to half a radius of overlap (a packing at rest
+/// overlaps its walls by δ = F/k_n ≪ R; more is a column of another radius or frame).
+pub fn check_column(s: &super::DemScene, g: &LammpsGrains) -> Result<(), String> {
+    let m = &s.material;
+    if g.pos.is_empty() {
+        return Err("it holds no grains".into());
+    }
+    if (g.density - m.density_kg_per_m3).abs() > 1e-6 * m.density_kg_per_m3 {
+        return Err(format!(
+            "its density {} kg/m³ is not material.density_kg_per_m3 = {}",
+            g.density, m.density_kg_per_m3
+        ));
+    }
+    let (lo, hi) = (
+        m.diameter_m * (1.0 - m.diameter_spread) * (1.0 - 1e-6),
+        m.diameter_m * (1.0 + m.diameter_spread) * (1.0 + 1e-6),
+    );
+    let r_i = s.geometry.r_i_m;
+    for (k, (x, &r)) in g.pos.iter().zip(&g.radius).enumerate() {
+        let d = 2.0 * r;
+        if !(lo..=hi).contains(&d) {
+            return Err(format!(
+                "grain {} (by id) has diameter {d} m, outside material.diameter_m = {} m \
+                 × (1 ± material.diameter_spread = {})",
+                k + 1,
+                m.diameter_m,
+                m.diameter_spread
+            ));
+        }
+        let rho = x[0].hypot(x[1]);
+        if rho + r > r_i + 0.5 * r || x[2] - r < -0.5 * r || !x.iter().all(|c| c.is_finite()) {
+            return Err(format!(
+                "grain {} (by id) at ({}, {}, {}) m is not inside the column (r + R ≤ r_i = {r_i} m, \
+                 z ≥ R, to half a radius of overlap; the floor is z = 0, the axis x = y = 0)",
+                k + 1,
+                x[0],
+                x[1],
+                x[2]
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

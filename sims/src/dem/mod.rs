@@ -11,6 +11,8 @@
 //!   [`pair_batch`]: the paper's grain law on vectorised batches of touching pairs;
 //!   [`parts`]: the split of the grains that the scattering force pass writes by;
 //! - [`packing`]: pluviation and the packing cache; [`lammps`]: LAMMPS data reader;
+//!   [`lammps_input`]: a scene as a LAMMPS data file and input script; [`lammps_dump`]: the
+//!   reader of LAMMPS's `dump custom` text;
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
 
 pub mod bench;
@@ -19,6 +21,8 @@ pub mod contact;
 pub mod forces;
 pub mod grains;
 pub mod lammps;
+pub mod lammps_dump;
+pub mod lammps_input;
 pub mod packing;
 pub mod pair_batch;
 pub mod pairs;

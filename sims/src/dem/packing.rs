@@ -415,6 +415,23 @@ pub fn settled_column(
     if let Some(p) = copy.as_deref().and_then(read_or_set_aside) {
         return Ok(p);
     }
+    if let Some(src) = &s.packing.source {
+        // A column poured elsewhere: never poured nor cached here; the run directory keeps
+        // its copy, so that `--resume` does not need the data file.
+        let g = super::lammps::read_data(Path::new(src))?;
+        super::lammps::check_column(s, &g)
+            .map_err(|why| SetupError(format!("packing.source = {src}: {why}")))?;
+        let p = Packing {
+            pos: g.pos,
+            radius: g.radius,
+            from_cache: false,
+            settle_time_s: 0.0,
+        };
+        if let Some(c) = &copy {
+            write_cache(c, &p)?;
+        }
+        return Ok(p);
+    }
     let path = s.packing.cache.then(|| cache_dir(dir).join(&name));
     let p = match path.as_deref().and_then(read_or_set_aside) {
         Some(p) => p,

@@ -195,6 +195,12 @@ pub struct PackingSpec {
     /// (a calibration) start from one packing.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rotational_resistance: Option<RotationalResistance>,
+    /// A column poured elsewhere: a LAMMPS data file (`atom_style sphere`, SI units, as
+    /// `talus export lammps` writes or LAMMPS's `write_data` does), relative to the scene
+    /// file's directory. The run starts from its grains, at rest, instead of pouring; the
+    /// pour fields above are then unused.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
 }
 
 impl Default for PackingSpec {
@@ -207,6 +213,7 @@ impl Default for PackingSpec {
             friction_deg: None,
             cache: true,
             rotational_resistance: None,
+            source: None,
         }
     }
 }
@@ -520,6 +527,22 @@ impl SceneSpec for DemScene {
                 "an angle in [0, 89] degrees",
             )?;
         }
+        if let Some(src) = &p.source {
+            let grains = super::lammps::read_data(std::path::Path::new(src)).map_err(|e| {
+                FieldError::new(
+                    "packing.source",
+                    src,
+                    &format!("a readable LAMMPS data file with `Atoms # sphere` rows ({e})"),
+                )
+            })?;
+            super::lammps::check_column(self, &grains).map_err(|why| {
+                FieldError::new(
+                    "packing.source",
+                    src,
+                    &format!("a column that fits this scene ({why})"),
+                )
+            })?;
+        }
         let n = &self.numerics;
         positive("numerics.dt_factor", n.dt_factor)?;
         let bound = self.dt_bound_s() / self.contact_time_s();
@@ -559,6 +582,15 @@ impl SceneSpec for DemScene {
 
     /// The rotational decay rate γ at this scene's Δt, and γ t_c's inverse (how many contact
     /// durations ω takes to e-fold), for the models that decay ω.
+    fn resolve_paths(&mut self, scene_dir: &std::path::Path) {
+        if let Some(src) = &mut self.packing.source {
+            let p = std::path::Path::new(src.as_str());
+            if p.is_relative() && !scene_dir.as_os_str().is_empty() {
+                *src = scene_dir.join(p).to_string_lossy().into_owned();
+            }
+        }
+    }
+
     fn derived(&self) -> Vec<(&'static str, f64)> {
         let dt = self.dt_s();
         match self.effects.rotational_resistance.decay_rate_per_s(dt) {

@@ -36,6 +36,9 @@ impl std::fmt::Display for PackingReport {
             self.porosity.interior,
             if self.from_cache {
                 "from the cache".to_string()
+            } else if self.settle_time_s == 0.0 {
+                // Only a column read from `packing.source` has no pour of its own.
+                "read from packing.source".to_string()
             } else {
                 format!("poured in {:.3} s simulated", self.settle_time_s)
             }
@@ -88,25 +91,7 @@ impl DemSimulation {
         let p = spatially_sorted(p, scene.material.diameter_m);
         let (r_i, h_i) = (scene.geometry.r_i_m, scene.geometry.h_i_m());
         let porosity = packing::porosity(&p.pos, &p.radius, r_i, h_i);
-        let (layer_h, layer_v) = match scene.effects.layer_tags {
-            Some(l) => (
-                p.pos
-                    .iter()
-                    .map(|x| {
-                        ((x[2] / h_i * l.horizontal as f64) as i32)
-                            .clamp(0, l.horizontal as i32 - 1)
-                    })
-                    .collect(),
-                p.pos
-                    .iter()
-                    .map(|x| {
-                        let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
-                        ((rho / r_i * l.vertical as f64) as i32).clamp(0, l.vertical as i32 - 1)
-                    })
-                    .collect(),
-            ),
-            None => (Vec::new(), Vec::new()),
-        };
+        let (layer_h, layer_v) = layer_tags(scene, &p.pos);
         let report = PackingReport {
             grains: p.pos.len(),
             porosity,
@@ -184,6 +169,29 @@ impl DemSimulation {
     /// Mutable access for tests and setups that prescribe initial velocities.
     pub fn velocities_mut(&mut self) -> &mut [[f64; 3]] {
         &mut self.solver.grains_mut().vel
+    }
+}
+
+/// The colour layers of grains at `pos` (the column at t = 0) when the scene has
+/// `effects.layer_tags` (else empty): horizontal = ⌊z / h_i × H⌋, vertical = ⌊r / r_i × V⌋,
+/// each clamped to its range.
+pub fn layer_tags(scene: &DemScene, pos: &[[f64; 3]]) -> (Vec<i32>, Vec<i32>) {
+    let (r_i, h_i) = (scene.geometry.r_i_m, scene.geometry.h_i_m());
+    match scene.effects.layer_tags {
+        Some(l) => (
+            pos.iter()
+                .map(|x| {
+                    ((x[2] / h_i * l.horizontal as f64) as i32).clamp(0, l.horizontal as i32 - 1)
+                })
+                .collect(),
+            pos.iter()
+                .map(|x| {
+                    let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
+                    ((rho / r_i * l.vertical as f64) as i32).clamp(0, l.vertical as i32 - 1)
+                })
+                .collect(),
+        ),
+        None => (Vec::new(), Vec::new()),
     }
 }
 

@@ -18,7 +18,7 @@ pub use atomic::write_atomic;
 pub use csv::HistoryRow;
 pub use pieces::Piece;
 pub use status::{RunState, Status};
-pub use summary::Summary;
+pub use summary::{RunFacts, Summary};
 
 use crate::observables::volume_surface::VolumeSurface;
 use crate::observables::Profile;

@@ -15,15 +15,15 @@ use super::lock::{LockError, RunLock};
 use super::progress::{Reporter, Shown};
 use super::stop::{Hold, StopReason, StopRule};
 use crate::observables::{
-    d_over_cbrt_v, deposit_profile, dissipated_energy_ratio, h_center, h_wall, nondeformed_radius,
-    repose_surface, Deposit, DepositError, PAPER_STRAIN_THRESHOLDS,
+    deposit_profile, h_center, h_wall, nondeformed_radius, repose_surface, Deposit, DepositError,
+    PAPER_STRAIN_THRESHOLDS,
 };
 use crate::output::checkpoint::{
     fnv1a64, list_checkpoints, CheckpointError, CheckpointReader, CheckpointWriter,
 };
 use crate::output::pieces::{cpu_model, pieces_before};
 use crate::output::{
-    FrameFormat, HistoryRow, OutputError, Piece, RunDir, RunState, Status, Summary,
+    FrameFormat, HistoryRow, OutputError, Piece, RunDir, RunFacts, RunState, Status, Summary,
 };
 use crate::scene::{limits, SceneSpec, WallMotion};
 use crate::sim::{Checkpoint, PhysicsError, SetupError, Simulation};
@@ -880,7 +880,7 @@ impl<'a, S: SceneSpec> Run<'a, S> {
     ) -> Result<Summary, RunError> {
         let view = sim.view();
         let g = self.scene.geometry();
-        let (r_i, h_i) = (g.r_i_m, g.h_i_m());
+        let r_i = g.r_i_m;
         let profile = deposit_profile(&view, r_i, view.spacing_m);
         self.dir.write_profile(&profile)?;
         self.dir.write_history(&self.rows)?;
@@ -898,43 +898,19 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         });
         let p = sim.progress();
         self.dt_samples.push(p.dt_s);
-        let est = self.scene.estimate();
-        let header = self.scene.header();
-        Ok(Summary {
-            method: header.method.as_str().to_string(),
-            scene: self.scene_name.clone(),
-            status: "complete".into(),
-            aspect_ratio: g.aspect_ratio,
-            r_i_m: r_i,
-            h_i_m: h_i,
+        let dt_seconds = median(&mut self.dt_samples);
+        let facts = RunFacts {
             particles: view.position.len(),
             steps: p.step,
-            dt_seconds: median(&mut self.dt_samples),
+            dt_seconds,
             simulated_seconds: p.time_s,
             wall_seconds,
-            wall_speed_m_per_s: est.wall_speed_m_per_s,
-            midi_number: est.midi_number,
-            wall_motion: match self.scene.wall().motion {
-                WallMotion::Radial => "radial",
-                WallMotion::Release => "release",
-            }
-            .into(),
-            final_height_ratio: deposit.h_f_m / r_i,
-            runout_ratio: (deposit.r_f_m - r_i) / r_i,
-            repose_angle_deg: deposit.repose_angle_deg,
-            dissipated_energy_ratio: dissipated_energy_ratio(e_pi, e_pf),
-            d_over_cbrt_v: d_over_cbrt_v(deposit.r_f_m, r_i, h_i),
-            nondeformed_radius_ratio: nondeformed,
-            seed: header.seed,
             threads: self.threads,
-            talus_version: env!("CARGO_PKG_VERSION").into(),
-            h_f_m: deposit.h_f_m,
-            r_f_m: deposit.r_f_m,
-            repose_fit_residual_m: deposit.repose_fit_residual_m,
-            repose_window_m: deposit.window,
-            repose_surface: deposit.repose_surface.as_str().into(),
-            initial_potential_j: e_pi,
-            final_potential_j: e_pf,
+            potential_j: (e_pi, e_pf),
+        };
+        Ok(Summary {
+            nondeformed_radius_ratio: nondeformed,
+            ..Summary::complete(self.scene, &self.scene_name, facts, &deposit)
         })
     }
 }

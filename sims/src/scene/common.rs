@@ -230,6 +230,10 @@ pub trait SceneSpec: serde::de::DeserializeOwned + Serialize + Clone + Send + Sy
     fn stop(&self) -> &StopSpec;
     fn output(&self) -> &OutputSpec;
     fn validate(&self) -> Result<(), FieldError>;
+    /// Make the scene's relative file paths relative to `scene_dir`, the directory of the
+    /// scene file (before validation, so that the scene as run names them absolutely when
+    /// the file was named so, whatever the working directory of a later `--resume`).
+    fn resolve_paths(&mut self, _scene_dir: &std::path::Path) {}
     /// What the run will cost, before paying for it (`talus check --json`).
     fn estimate(&self) -> CostEstimate;
     /// Method-specific derived quantities that `talus check` reports beside the cost, as

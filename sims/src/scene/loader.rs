@@ -188,11 +188,14 @@ impl SceneSource {
 
     /// The typed, validated scene.
     pub fn scene<S: SceneSpec>(&self) -> Result<S, SceneError> {
-        let scene: S = self
+        let mut scene: S = self
             .table
             .clone()
             .try_into()
             .map_err(|e| self.schema_error::<S>(e))?;
+        if let Some(dir) = self.path.parent() {
+            scene.resolve_paths(dir);
+        }
         validate_all(&scene).map_err(|e| self.field_error::<S>(e))?;
         Ok(scene)
     }
@@ -278,9 +281,12 @@ impl SceneSource {
     /// The first override after which the scene no longer validates, when the file alone does.
     fn first_invalidating_set<S: SceneSpec>(&self) -> Option<&Override> {
         let valid = |t: &toml::Table| {
-            t.clone()
-                .try_into::<S>()
-                .is_ok_and(|s| validate_all(&s).is_ok())
+            t.clone().try_into::<S>().is_ok_and(|mut s| {
+                if let Some(dir) = self.path.parent() {
+                    s.resolve_paths(dir);
+                }
+                validate_all(&s).is_ok()
+            })
         };
         let mut table = self.file_table.clone();
         if self.overrides.is_empty() || !valid(&table) {
