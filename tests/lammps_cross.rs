@@ -85,8 +85,10 @@ fn first_contacts(exe: &str, sets: &[String], export: &Path, work: &Path) -> Vec
     let n_tc = 5;
     let _ = std::fs::remove_dir_all(work);
     std::fs::create_dir_all(work).unwrap();
-    for f in ["in.talus", "column.data"] {
-        std::fs::copy(export.join(f), work.join(f)).unwrap();
+    for f in ["in.talus", "column.data", "omega_decay.py"] {
+        if export.join(f).exists() {
+            std::fs::copy(export.join(f), work.join(f)).unwrap();
+        }
     }
     run_lammps(
         exe,
@@ -162,21 +164,25 @@ fn talus_and_lammps_agree_on_a_small_column() {
     // scene's rolling friction and without rotational resistance (exported from the same
     // data file, so that nothing is poured again).
     let free = "effects.rotational_resistance={model=\"off\"}".to_string();
-    let free_export = root.join("export-free");
-    talus(
-        &[
-            "export",
-            "lammps",
-            SCENE,
-            "--set",
-            &source,
-            "--set",
-            &free,
-            "--out",
-            free_export.to_str().unwrap(),
-        ],
-        &cache,
-    );
+    let decay = "effects.rotational_resistance={model=\"angular_velocity_decay\",rate_per_s=3e4}"
+        .to_string();
+    let (free_export, decay_export) = (root.join("export-free"), root.join("export-decay"));
+    for (set, dir) in [(&free, &free_export), (&decay, &decay_export)] {
+        talus(
+            &[
+                "export",
+                "lammps",
+                SCENE,
+                "--set",
+                &source,
+                "--set",
+                set,
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+            &cache,
+        );
+    }
     // The tolerances, from the arithmetic. Both codes start from the same bits at rest (the
     // data file holds shortest round-trip decimals), with the same dt, stiffnesses, dashpots
     // and velocity-Verlet integrator, so round-off in the force sums alone (~1e-16 of a
@@ -186,7 +192,8 @@ fn talus_and_lammps_agree_on_a_small_column() {
     // F_cap − η_t v_t in a sliding spring where talus keeps F_cap. Those change each step's
     // tangential force by a fraction of its own increment k_t v_t dt, so the trajectories
     // part by a small fraction of the motion: 2 % of the largest displacement (measured:
-    // 0.3–0.6 %). With rolling friction the models themselves differ at rest (LAMMPS's SDS
+    // 0.1–0.4 %), and so with the angular-velocity decay, which both apply as ω ← e^(−γ dt) ω
+    // at the end of each step (LAMMPS through omega_decay.py). With rolling friction the models themselves differ at rest (LAMMPS's SDS
     // spring against talus's torque that stops a rotation in one step, in.talus): the
     // difference is then of the order of the rotation-driven part of the motion, bounded at
     // 15 % (measured: 4–7 %). Plus a millionth of d absolutely, for grains that barely move.
@@ -195,6 +202,7 @@ fn talus_and_lammps_agree_on_a_small_column() {
     for (sets, dir, share) in [
         (vec![source.clone()], &export, 0.15),
         (vec![source.clone(), free.clone()], &free_export, 0.02),
+        (vec![source.clone(), decay.clone()], &decay_export, 0.02),
     ] {
         for &(step, diff, moved) in &first_contacts(&exe, &sets, dir, &root.join("early")) {
             assert!(
