@@ -70,14 +70,49 @@ pub fn scene_method(toml: &str) -> Option<Method> {
         })
 }
 
+/// `K/N` of `--shard`: the K-th (1-based) of N shares, 1 ≤ K ≤ N.
+pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let bad = || {
+        format!("--shard {text}: expected K/N, two integers with 1 ≤ K ≤ N (the K-th of N shares)")
+    };
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n) = (
+        k.trim().parse::<usize>().map_err(|_| bad())?,
+        n.trim().parse::<usize>().map_err(|_| bad())?,
+    );
+    if n == 0 || k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The K-th of N shares of `jobs` (1-based): the jobs whose place in the sweep, from 0, is
+/// K − 1 modulo N. Dealt round-robin, so that each share gets runs of every method and
+/// size; the N shares together are the sweep, each job in exactly one.
+pub fn shard(jobs: &[Job], k: usize, n: usize) -> Vec<Job> {
+    jobs.iter()
+        .enumerate()
+        .filter(|(i, _)| n > 0 && i % n == k.wrapping_sub(1))
+        .map(|(_, j)| j.clone())
+        .collect()
+}
+
 /// Whether `dir/status.json` says "complete".
 pub fn is_complete(dir: &Path) -> bool {
     records::summary::check_status(dir).is_ok() && dir.join("summary.json").is_file()
 }
 
+/// Where the sweep into `out` keeps `job`'s scene file and run directory.
+pub fn job_paths(job: &Job, out: &Path) -> (PathBuf, PathBuf) {
+    (
+        out.join("scenes").join(format!("{}.toml", job.name)),
+        out.join("runs").join(&job.name),
+    )
+}
+
 fn run_one(job: &Job, out: &Path, runner: &dyn Runner) -> JobResult {
     let method = scene_method(&job.toml);
-    let run_dir = out.join("runs").join(&job.name);
+    let (scene, run_dir) = job_paths(job, out);
     let result = |outcome| JobResult {
         name: job.name.clone(),
         method,
@@ -87,7 +122,6 @@ fn run_one(job: &Job, out: &Path, runner: &dyn Runner) -> JobResult {
     if is_complete(&run_dir) {
         return result(Outcome::AlreadyComplete);
     }
-    let scene = out.join("scenes").join(format!("{}.toml", job.name));
     let log = out.join("logs").join(format!("{}.log", job.name));
     if let Err(e) = std::fs::write(&scene, &job.toml) {
         return result(Outcome::Failed(format!(
