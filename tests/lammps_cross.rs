@@ -301,5 +301,10 @@ fn talus_and_lammps_agree_on_a_small_column() {
         ],
         &cache,
     );
-    assert!(report.join("report.json").exists());
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        html.contains("<td>DEM (LAMMPS)</td>"),
+        "the LAMMPS run is labelled"
+    );
+    assert!(html.contains("<td>talus-run</td><td>DEM</td>"));
 }

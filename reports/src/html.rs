@@ -81,13 +81,21 @@ fn repose_row(out: &mut String, m: &MethodReport) {
     );
 }
 
+/// The method, and the engine where it is not talus: "DEM (LAMMPS)".
+fn method_cell(r: &crate::report::RunReport) -> String {
+    match &r.engine {
+        Some(e) => format!("{} ({})", r.method.label(), escape(&e.to_uppercase())),
+        None => r.method.label().to_string(),
+    }
+}
+
 /// The runs in two tables (settings; results beside the theory or, for a dynamic run, Lube
 /// et al. 2004), each scrolling sideways inside the page rather than running off it.
 fn runs_tables(h: &mut String, report: &Report) {
     h.push_str("<div class=\"wide\"><table><tr><th>run</th><th>method</th><th>collapse</th><th>a</th><th>particles</th><th>steps</th><th>dt [s]</th><th>t_f [s]</th><th>wall-clock [s]</th><th>wall</th><th>u_r [m/s]</th><th>I (Eq. 19)</th><th>seed</th><th>threads</th></tr>\n");
     for r in &report.runs {
         let _ = writeln!(h, "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.3}</td><td>{:.1}</td><td>{}</td><td>{:.3e}</td><td>{:.2e}</td><td>{}</td><td>{}</td></tr>",
-            escape(&r.name), r.method.label(), if r.dynamic { "<b>dynamic</b> (wall released)" } else { "quasi-static" },
+            escape(&r.name), method_cell(r), if r.dynamic { "<b>dynamic</b> (wall released)" } else { "quasi-static" },
             r.aspect_ratio, r.particles, r.steps, r.dt_seconds, r.simulated_seconds, r.wall_seconds,
             escape(&r.wall_motion), r.wall_speed_m_per_s, r.midi_number, r.seed, r.threads);
     }

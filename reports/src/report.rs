@@ -50,6 +50,9 @@ pub struct RunReport {
     pub name: String,
     pub dir: String,
     pub method: Method,
+    /// The engine when not talus (`"lammps"`), so that runs of both sit side by side.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
     pub scene: String,
     pub aspect_ratio: f64,
     pub particles: u64,
@@ -160,6 +163,7 @@ fn run_report(run: &Run) -> Result<RunReport, ReportError> {
         name: run.name.clone(),
         dir: run.dir.display().to_string(),
         method: s.method,
+        engine: s.engine.clone(),
         scene: s.scene.clone(),
         aspect_ratio: s.aspect_ratio,
         particles: s.particles,

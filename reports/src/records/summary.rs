@@ -66,6 +66,9 @@ pub struct Summary {
     pub seed: u64,
     pub threads: u64,
     pub talus_version: String,
+    /// The engine that computed the run when not talus (`"lammps"`: `talus import lammps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
 }
 
 /// Read `status.json` and refuse anything but "complete".
