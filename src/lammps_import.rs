@@ -66,6 +66,35 @@ pub fn snapshots(dumps: &[PathBuf]) -> Result<Vec<Snapshot>, String> {
     Ok(out)
 }
 
+/// The cost LAMMPS's log reports: (Σ seconds, most MPI ranks) over its `Loop time of T on P
+/// procs for S steps with N atoms` lines (one per `run`; LAMMPS documentation, "Screen and
+/// logfile output").
+pub fn loop_time(log: &Path) -> Result<(f64, usize), String> {
+    let text =
+        std::fs::read_to_string(log).map_err(|e| format!("{}: cannot read: {e}", log.display()))?;
+    let mut found = None::<(f64, usize)>;
+    for l in text.lines() {
+        let Some(rest) = l.strip_prefix("Loop time of ") else {
+            continue;
+        };
+        let w: Vec<&str> = rest.split_whitespace().collect();
+        let (Some(t), Some(p)) = (
+            w.first().and_then(|x| x.parse::<f64>().ok()),
+            w.get(2).and_then(|x| x.parse::<usize>().ok()),
+        ) else {
+            return Err(format!("{}: unreadable line `{l}`", log.display()));
+        };
+        let (t0, p0) = found.unwrap_or((0.0, 0));
+        found = Some((t0 + t, p0.max(p)));
+    }
+    found.ok_or_else(|| {
+        format!(
+            "{}: no `Loop time of …` line: not a LAMMPS log, or the run did not finish",
+            log.display()
+        )
+    })
+}
+
 /// Masses [kg]: the dump's `mass` column, else ρ 4/3 π R³ with the scene's density.
 fn masses(s: &Snapshot, density: f64) -> Vec<f64> {
     s.mass.clone().unwrap_or_else(|| {
@@ -99,12 +128,15 @@ fn view<'a>(
 
 /// Write run directory `out` for `scene` (named `name`) from `snaps` ([`snapshots`]).
 /// `out` must be absent or empty unless `force`.
+/// `cost`: LAMMPS's (seconds, MPI ranks) from its log ([`loop_time`]), for `wall_seconds`
+/// and `threads`; 0 and 0 without.
 pub fn import(
     scene: &DemScene,
     name: &str,
     snaps: &[Snapshot],
     out: &Path,
     force: bool,
+    cost: Option<(f64, usize)>,
 ) -> Result<Imported, Box<dyn std::error::Error>> {
     let busy = std::fs::read_dir(out).is_ok_and(|mut d| d.next().is_some());
     if busy && !force {
@@ -115,15 +147,42 @@ pub fn import(
         .into());
     }
     if busy {
+        // Only a run directory is replaced: never a directory of other files given by mistake.
+        if !out.join("status.json").is_file() {
+            return Err(format!(
+                "{}: holds files and no status.json, so it is not a run directory; --force \
+                 replaces only a run directory",
+                out.display()
+            )
+            .into());
+        }
         std::fs::remove_dir_all(out)
             .map_err(|e| format!("{}: cannot remove: {e}", out.display()))?;
     }
+    let dir = RunDir::create(out)?;
+    write_run(scene, name, snaps, dir, cost.unwrap_or((0.0, 0))).inspect_err(|e| {
+        // What was written stays, marked failed with the reason (never "running", which
+        // readers would take for a killed run).
+        if let Ok(d) = RunDir::create(out) {
+            let _ =
+                d.write_status(&Status::new(RunState::Failed, e.to_string(), 0, 0.0).named(name));
+        }
+    })
+}
+
+/// The run directory's files, from the snapshots.
+fn write_run(
+    scene: &DemScene,
+    name: &str,
+    snaps: &[Snapshot],
+    mut dir: RunDir,
+    (wall_seconds, threads): (f64, usize),
+) -> Result<Imported, Box<dyn std::error::Error>> {
     let dt = scene.dt_s();
     let g = &scene.geometry;
     let r_i = g.r_i_m;
     let wall = talus_sims::dem::setup::collapse_wall(scene);
     let spacing = scene.material.diameter_m;
-    let mut dir = RunDir::create(out)?;
     let est = scene.estimate();
     dir.set_frame_format(FrameFormat {
         vtu: scene.output.vtu_format,
@@ -214,9 +273,8 @@ pub fn import(
         steps: last.step,
         dt_seconds: dt,
         simulated_seconds: t_f,
-        // LAMMPS's own log has its loop time; the dumps do not.
-        wall_seconds: 0.0,
-        threads: 0,
+        wall_seconds,
+        threads,
         potential_j: (e_pi, e_pf),
     };
     let summary = Summary {

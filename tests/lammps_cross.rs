@@ -239,6 +239,8 @@ fn talus_and_lammps_agree_on_a_small_column() {
         SCENE.into(),
         "--out".into(),
         lammps_run.to_str().unwrap().into(),
+        "--log".into(),
+        export.join("log.lammps").to_string_lossy().into_owned(),
     ];
     args.extend(
         dumps(&export)
@@ -249,10 +251,13 @@ fn talus_and_lammps_agree_on_a_small_column() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     talus(&args, &cache);
     let l = summary(&lammps_run);
+    let get = |s: &serde_json::Value, k: &str| s[k].as_f64().unwrap();
     assert_eq!(l["engine"], "lammps");
+    // The cost from LAMMPS's log: one rank, its loop time.
+    assert_eq!(l["threads"], 1);
+    assert!(get(&l, "wall_seconds") > 0.0);
     assert_eq!(l["particles"], t["particles"]);
     let r_i = scene.geometry.r_i_m;
-    let get = |s: &serde_json::Value, k: &str| s[k].as_f64().unwrap();
     eprintln!(
         "talus / LAMMPS: h_f/r_i {} / {}, runout {} / {}, alpha_r {} / {}, dE/E_Pi {} / {}",
         get(&t, "final_height_ratio"),

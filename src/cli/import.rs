@@ -19,7 +19,8 @@ id radius x y z vx vy vz (and, for the rotational energy and the frames' angular
 omegax omegay omegaz; with mass, the masses are LAMMPS's, else rho 4/3 pi R^3 with the
 scene's density). Step 0 must be among them. Time is step x the scene's dt [s]. Writes the
 run directory of docs/run-directory.md (frames, history.csv, profile.csv, surface.csv,
-summary.json with \"engine\": \"lammps\" and wall_seconds 0) and prints its summary line:
+summary.json with \"engine\": \"lammps\"; wall_seconds [s] and threads (MPI ranks) from --log, else 0)
+and prints its summary line:
 snapshots, t_f [s], h_f/r_i, (r_f - r_i)/r_i [-], the repose angle [deg], dE/E_Pi [-].")]
 pub struct Args {
     #[command(subcommand)]
@@ -46,7 +47,11 @@ pub struct LammpsArgs {
     /// Override a scene value by its dotted path (repeatable), as for `talus run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Replace the files of a non-empty --out.
+    /// LAMMPS's log (log.lammps) of the run: its `Loop time` lines give summary.json's
+    /// wall_seconds (their sum) and threads (the MPI ranks); without it both are 0.
+    #[arg(long, value_name = "LOG")]
+    pub log: Option<PathBuf>,
+    /// Replace the files of a non-empty --out that holds a run directory.
     #[arg(long)]
     pub force: bool,
 }
@@ -55,7 +60,8 @@ pub fn main(args: Args) -> CliResult {
     let Engine::Lammps(a) = args.engine;
     let (scene, name) = super::export::dem_scene(&a.scene, &a.sets)?;
     let snaps = lammps_import::snapshots(&a.dumps)?;
-    let done = lammps_import::import(&scene, &name, &snaps, &a.out, a.force)?;
+    let cost = a.log.as_deref().map(lammps_import::loop_time).transpose()?;
+    let done = lammps_import::import(&scene, &name, &snaps, &a.out, a.force, cost)?;
     let s = &done.summary;
     println!(
         "{} snapshots, t_f = {:.4} s, h_f/r_i = {:.4}, (r_f - r_i)/r_i = {:.4}, alpha_r = {:.2} deg, dE/E_Pi = {:.4}: {}",
