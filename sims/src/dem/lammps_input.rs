@@ -270,7 +270,8 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
             ));
             line("#   LAMMPS has no built-in for it. omega_decay.py scales every omega by that factor at the end of");
             line("#   each step (fix python/invoke, end_of_step), as talus does after its step; it needs the lammps");
-            line("#   Python module (Debian: apt-get install python3-lammps).");
+            line("#   Python module (Debian: apt-get install python3-lammps; python3-numpy makes it fast on large");
+            line("#   columns).");
         }
     }
     line("#");
@@ -377,13 +378,23 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
 fn omega_decay_py() -> String {
     "# talus export lammps: the angular-velocity decay d(omega)/dt = -gamma omega, which LAMMPS has no\n\
      # built-in for, as omega <- f omega at the end of each step with f = exp(-gamma dt) (the script's\n\
-     # variable omega_factor). Called by `fix python/invoke 1 end_of_step omega_decay`.\n\
+     # variable omega_factor). Called by `fix python/invoke 1 end_of_step omega_decay`. With numpy in\n\
+     # the Python LAMMPS embeds (Debian: python3-numpy) the arrays are scaled in place, else atom by\n\
+     # atom; both give the same bits.\n\
      from lammps import lammps\n\
+     try:\n\
+     \x20   import numpy\n\
+     except ImportError:\n\
+     \x20   numpy = None\n\
      \n\
      def omega_decay(ptr):\n\
      \x20   lmp = lammps(ptr=ptr)\n\
      \x20   f = lmp.extract_variable(\"omega_factor\", None, 0)\n\
      \x20   n = lmp.extract_global(\"nlocal\")\n\
+     \x20   if numpy is not None:\n\
+     \x20       w = lmp.numpy.extract_atom(\"omega\", nelem=n, dim=3)\n\
+     \x20       w *= f\n\
+     \x20       return\n\
      \x20   w = lmp.extract_atom(\"omega\")\n\
      \x20   for i in range(n):\n\
      \x20       w[i][0] *= f\n\
