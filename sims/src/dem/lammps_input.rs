@@ -132,7 +132,7 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
     } else {
         0.0
     };
-    // η = 2 β √(m_eff k_n) (brief §B3, `contact::linear::dashpot_coefficient`), and LAMMPS's
+    // η = 2 β √(m_eff k_n) (Tsuji et al. 1992; `contact::linear::dashpot_coefficient`), and LAMMPS's
     // mass_velocity damping is η = η_n0 m_eff, so η_n0 = η / m_eff at the mean grain's m_eff:
     // m/2 for two grains, m for a grain on a wall (infinite mass).
     let eta0 = |k_n: f64, m_eff: f64, on: bool| {
