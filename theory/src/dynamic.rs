@@ -1,5 +1,5 @@
 //! Empirical laws of *dynamic* (sudden-release) axisymmetric collapse, as reference curves for
-//! reports (brief §D). The quasi-static theory of this crate should lie below them.
+//! reports. The quasi-static theory of this crate should lie below them.
 //!
 //! These are fits to experiments, not derived here; every coefficient is quoted from secondary
 //! sources and the Lajeunesse coefficients are **unverified** (sources disagree, see each item).
@@ -87,7 +87,7 @@ mod tests {
 
     #[test]
     fn quasi_static_theory_runs_out_less_than_lube() {
-        // Brief §D: theory 1.34 at a = 2 vs Lube 2.26.
+        // Theory 1.34 at a = 2 (α_r = 25°) against Lube et al. 2004's 1.6·2^(1/2) = 2.26.
         for a in [0.3, 0.55, 1.0, 2.0, 5.5] {
             let p = crate::predict(a, 25.0).unwrap();
             assert!(p.runout_over_r_i < lube2004_runout(a), "a={a}");

@@ -95,7 +95,7 @@ mod tests {
 
     #[test]
     fn half_the_energy_is_dissipated_at_a_t() {
-        // At a_t both branches give exactly 1/2 (brief §C).
+        // At a_t both branches of Eq. 26 give exactly 1/2.
         let t = 25f64.to_radians().tan();
         let a_t = 3f64.sqrt() * t;
         assert!((truncated_cone_dissipated_fraction(a_t, t) - 0.5).abs() < 1e-14);

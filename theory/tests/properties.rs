@@ -1,4 +1,4 @@
-//! Property tests over α_r ∈ [5°, 60°], a ∈ [0.01, 50] (issue 2), plus the whole valid domain.
+//! Property tests over α_r ∈ [5°, 60°], a ∈ [0.01, 50], plus the whole valid domain.
 
 mod common;
 

@@ -96,13 +96,12 @@ pub struct ContactSpec {
     pub k_n_n_per_m: f64,
     /// Grain–grain tangential stiffness k_s [N/m]. Default 12 000.
     pub k_s_n_per_m: f64,
-    /// Brief §B2 open point: if true, Table 1 values are PFC *ball* properties and the
+    /// The paper does not say which: if true, Table 1 values are PFC *ball* properties and the
     /// contact stiffness is their series value (half for equal balls, also for walls).
     /// Default false (Table 1 values are contact stiffnesses).
     pub stiffness_as_ball_property: bool,
     /// Tangential dashpot as a fraction of the normal one. Default 0.5 (LAMMPS's
-    /// gran/hooke examples and the peer benchmark; the paper does not say, brief §B3 open
-    /// point): without it the tangential springs of a packing at rest ring for ever.
+    /// gran/hooke examples and the peer benchmark; the paper does not say): without it the tangential springs of a packing at rest ring for ever.
     pub tangential_damping_fraction: f64,
     /// Floor z = 0: frictional (default: Table 1 walls, φ = 24°).
     pub floor: WallContactSpec,
@@ -174,7 +173,7 @@ impl Default for EffectsSpec {
     }
 }
 
-/// `[packing]`: column generation by pluviation (§2.2.3, brief §B8).
+/// `[packing]`: column generation by pluviation (§2.2.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PackingSpec {
@@ -226,10 +225,10 @@ pub struct NumericsSpec {
     /// above the stability bound (see [`DemScene::dt_bound_s`]). Default 0.04.
     pub dt_factor: f64,
     /// Verlet-list skin as a fraction of d (rebuilt when a grain moved > skin/2). Default
-    /// 0.05 (0.2, LAMMPS's bench value, before 2026-12-14). The skin never changes the bits
+    /// 0.05 (LAMMPS's bench value is 0.2). The skin never changes the bits
     /// (`sims/tests/dem_bench.rs`), only the cost: 0.05 d lists 3.15 pairs per grain on the
     /// settled paper column instead of 4.25 at 0.2 d for the same rare rebuilds, and on the
-    /// quick presets (2 threads, cached columns, session 8) it was never slower: quick-dem-a2
+    /// quick presets (2 threads, cached columns) it was never slower: quick-dem-a2
     /// 29.2 and 26.2 s against 30.8 s, quick-dem-release-a2 46.7 and 48.6 s against 49.5 s,
     /// quick-dem-a0.55 74.7 s against 73.8 s (this machine's noise is ±10 %).
     pub skin_fraction: f64,
@@ -665,7 +664,8 @@ mod tests {
         .unwrap()
     }
 
-    /// Brief §B1: N = 10 704 at a = 0.55; §E: u_r = 3.11e-3 m/s at I = 1e-3.
+    /// N = 10 704 grains at a = 0.55 (the column's volume at porosity 0.42); u_r = 3.11e-3 m/s
+    /// at I = 1e-3 (Eq. 19).
     #[test]
     fn estimate_matches_the_brief_table() {
         let s = paper(0.55);
