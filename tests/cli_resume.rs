@@ -253,10 +253,12 @@ fn resume_refuses_what_it_cannot_resume_and_bad_directories_are_named() {
 }
 
 /// SIGTERM during a DEM pour (before the first step; minutes for the paper's columns) is not
-/// ignored: the run gives up within a few hundred pour steps with exit code 130 and says that
-/// `--resume` starts it again. The cache is off so that a cached packing cannot skip the pour.
+/// ignored: the run saves the pour within a few hundred pour steps, exits 130 with status
+/// "interrupted" and the resume command, and `--resume` continues the pour from its
+/// checkpoint (its bits: `sims/tests/dem_column.rs`). The cache is off so that a cached
+/// packing cannot skip the pour.
 #[test]
-fn sigterm_during_a_dem_pour_exits_130_and_says_the_pour_restarts() {
+fn sigterm_during_a_dem_pour_saves_it_and_resume_continues_it() {
     let out = temp("pour");
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper-dem-a1.toml");
     let mut child = talus()
@@ -280,15 +282,42 @@ fn sigterm_during_a_dem_pour_exits_130_and_says_the_pour_restarts() {
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{e}");
     assert!(e.contains("interrupted during the pour"), "{e}");
-    assert!(e.contains("talus run --resume starts it again"), "{e}");
+    assert!(e.contains("its state is saved in"), "{e}");
+    assert!(e.contains("resume with: talus run --resume"), "{e}");
     // 200 pour steps of ~22,000 grains on one thread take well under a second.
     assert!(
         sent.elapsed() < Duration::from_secs(20),
         "{:?}",
         sent.elapsed()
     );
-    // Not "interrupted": there is no checkpoint to resume from.
-    assert_eq!(status(&out), "failed");
+    assert_eq!(status(&out), "interrupted");
+    let pour_ckpt = || {
+        std::fs::read_dir(&out)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| {
+                let n = e.file_name().to_string_lossy().to_string();
+                n.starts_with("dem-pour-") && n.ends_with(".ckpt")
+            })
+    };
+    assert!(pour_ckpt(), "no pour checkpoint in {}", out.display());
+    // The resume reads the pour back before it steps; stop it again once it is pouring.
+    let mut child = talus()
+        .args(["run", "--resume"])
+        .arg(&out)
+        .args(["--threads", "1"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(3000));
+    signal(&child, "-TERM");
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    assert!(e.contains("resuming the pour from"), "{e}");
+    assert!(e.contains("its state is saved in"), "{e}");
+    assert!(pour_ckpt());
     let _ = std::fs::remove_dir_all(&out);
 }
 

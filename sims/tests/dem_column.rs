@@ -230,6 +230,77 @@ fn a_pour_reports_each_settle_check() {
         .contains(&format!("{} grains", first.grains)));
 }
 
+/// A pour interrupted at a settle check and resumed from its checkpoint ends with the same
+/// bits as one never stopped; a corrupt pour checkpoint is set aside and the pour starts
+/// again, with the same bits; the checkpoint is gone once the column has settled.
+#[test]
+fn an_interrupted_pour_resumes_bit_for_bit() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use talus_sims::dem::packing::{pluviate, pluviate_resumable, PourCheckpoint};
+    let d = 1e-3;
+    let s = scene(
+        d,
+        3e-3,
+        0.5,
+        "[packing]\nfriction_deg = 6.0\nsettle_ke_fraction = 1e-3\nmax_settle_time_s = 0.3\n",
+    );
+    let whole = pluviate(&s, None, &mut |_| {}).unwrap();
+    let dir = std::env::temp_dir().join(format!("talus-pour-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let c = PourCheckpoint::in_run_dir(&s, &dir);
+    let bits = |p: &talus_sims::dem::packing::Packing| {
+        p.pos
+            .iter()
+            .flatten()
+            .chain(&p.radius)
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()
+    };
+    let stop = AtomicBool::new(false);
+    let mut checks = 0;
+    let err = pluviate_resumable(
+        &s,
+        Some(&stop),
+        &mut |_| {
+            checks += 1;
+            if checks == 3 {
+                stop.store(true, Ordering::Relaxed);
+            }
+        },
+        Some(&c),
+    )
+    .unwrap_err();
+    assert!(err.0.contains("saved in"), "{}", err.0);
+    assert!(c.path.exists());
+    let mut resumed_checks = Vec::new();
+    let resumed =
+        pluviate_resumable(&s, None, &mut |st| resumed_checks.push(st.time_s), Some(&c)).unwrap();
+    assert_eq!(bits(&resumed), bits(&whole));
+    assert_eq!(resumed.settle_time_s, whole.settle_time_s);
+    // It went on from the third check: its first check is the fourth of the whole pour.
+    let first = resumed_checks[0];
+    let t4 = 4.0 * 200.0 * s.dt_s();
+    assert!((first - t4).abs() < 1e-9 * t4, "{first} vs {t4}");
+    assert!(!c.path.exists(), "the settled pour left its checkpoint");
+
+    // A flipped bit: set aside, poured again from the start, the same column.
+    let stop = AtomicBool::new(false);
+    let _ = pluviate_resumable(
+        &s,
+        Some(&stop),
+        &mut |_| stop.store(true, Ordering::Relaxed),
+        Some(&c),
+    );
+    let mut bytes = std::fs::read(&c.path).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 1;
+    std::fs::write(&c.path, bytes).unwrap();
+    let again = pluviate_resumable(&s, None, &mut |_| {}, Some(&c)).unwrap();
+    assert_eq!(bits(&again), bits(&whole));
+    assert!(c.path.with_extension("ckpt.corrupt").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Pluviation: the same seed gives the same packing, the second setup reads the cache (and
 /// a third, with an empty cache, the run directory's copy), and the settled interior
 /// porosity is 0.42 ± 0.02 (small column: d = 1 mm, r_i = 6 mm).

@@ -116,7 +116,9 @@ pub fn main(args: Args) -> CliResult {
         Ok(s) => s,
         Err(e) => {
             let code = exit_code(signal.load(Ordering::Relaxed));
-            if let Some(RunError::Interrupted { .. }) = e.downcast_ref::<RunError>() {
+            if let Some(RunError::Interrupted { .. } | RunError::InterruptedSetup { .. }) =
+                e.downcast_ref::<RunError>()
+            {
                 eprintln!("{e}");
                 std::process::exit(code);
             }

@@ -33,6 +33,7 @@ pub mod scene;
 pub mod setup;
 pub mod simulation;
 pub mod solver;
+pub mod solver_state;
 pub mod vec3;
 pub mod verlet;
 

@@ -24,7 +24,9 @@ use super::rng::{fnv1a64, SplitMix64};
 use super::scene::{DemScene, G};
 use super::setup;
 use super::solver::Solver;
+use super::solver_state;
 use super::vec3::V3;
+use crate::output::checkpoint::{CheckpointReader, CheckpointWriter};
 use crate::sim::SetupError;
 use crate::walls::{Cylinder, Motion};
 use std::path::{Path, PathBuf};
@@ -201,6 +203,25 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
     1.0 - inside as f64 / total as f64
 }
 
+/// Where a pour saves its state, so that an interrupted pour resumes instead of starting
+/// again: `path` (`RUN_DIR/dem-pour-KEY.ckpt`), every `interval_s` of wall-clock time (0:
+/// only when interrupted). The file is removed once the column has settled.
+#[derive(Debug, Clone)]
+pub struct PourCheckpoint {
+    pub path: PathBuf,
+    pub interval_s: f64,
+}
+
+impl PourCheckpoint {
+    /// The pour checkpoint of `s` in `run_dir`, at the scene's `output.checkpoint_interval_s`.
+    pub fn in_run_dir(s: &DemScene, run_dir: &Path) -> Self {
+        Self {
+            path: run_dir.join(format!("dem-pour-{}.ckpt", cache_key(s))),
+            interval_s: s.output.checkpoint_interval_s,
+        }
+    }
+}
+
 /// Rain and settle the scene's column (no cache). `on_check` sees every settle check, the
 /// last one (settled) included; it only reads, so it cannot change the packing's bits.
 pub fn pluviate(
@@ -208,6 +229,21 @@ pub fn pluviate(
     interrupt: Option<&AtomicBool>,
     on_check: &mut dyn FnMut(&PourStatus),
 ) -> Result<Packing, SetupError> {
+    pluviate_resumable(s, interrupt, on_check, None)
+}
+
+/// [`pluviate`], saving its state to `ckpt` (periodically, and when interrupted) and
+/// continuing from it when it holds a pour of this scene. A resumed pour ends with the same
+/// bits as one never stopped: the grains are inserted again from the seed, then the
+/// solver's whole state is read over them ([`solver_state`]), at a settle check, where the
+/// pour was stopped.
+pub fn pluviate_resumable(
+    s: &DemScene,
+    interrupt: Option<&AtomicBool>,
+    on_check: &mut dyn FnMut(&PourStatus),
+    ckpt: Option<&PourCheckpoint>,
+) -> Result<Packing, SetupError> {
+    let hash = u64::from_str_radix(&cache_key(s), 16).unwrap_or(0);
     let pour = s.pour_scene();
     let s: &DemScene = &pour;
     let m = &s.material;
@@ -266,21 +302,17 @@ pub fn pluviate(
         setup::omega_factor(s),
         false,
     );
+    if let Some(c) = ckpt {
+        resume_pour(&mut sol, c, hash);
+    }
     // Every grain has had time to fall from the top and to bounce a few times.
     let t_fall = 1.5 * (2.0 * z_top / G).sqrt();
     let check_every = 200u64;
+    let mut last_save = std::time::Instant::now();
     loop {
         for _ in 0..check_every {
             sol.step()
                 .map_err(|e| SetupError(format!("pluviation failed: {e}")))?;
-        }
-        // The pour is not checkpointed (it is cached once settled): an interrupt abandons it.
-        if interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-            return Err(SetupError(format!(
-                "interrupted during the pour at t = {:.4} s simulated; the pour is not checkpointed: \
-                 talus run --resume starts it again",
-                sol.time
-            )));
         }
         // Three reductions over the grains (E_k, E_rot, E_P) per 200 steps of contact passes:
         // well under 1 % of the pour's cost.
@@ -304,6 +336,31 @@ pub fn pluviate(
                 s.packing.max_settle_time_s
             )));
         }
+        // Saved after the settle check, so that a resumed pour goes on with the next steps
+        // exactly as this one would have.
+        if interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            let saved = match ckpt {
+                Some(c) => {
+                    save_pour(&sol, c, hash)?;
+                    format!("its state is saved in {}", c.path.display())
+                }
+                None => "the pour was not saved".into(),
+            };
+            return Err(SetupError(format!(
+                "interrupted during the pour at t = {:.4} s simulated; {saved}",
+                sol.time
+            )));
+        }
+        if let Some(c) =
+            ckpt.filter(|c| c.interval_s > 0.0 && last_save.elapsed().as_secs_f64() >= c.interval_s)
+        {
+            save_pour(&sol, c, hash)?;
+            last_save = std::time::Instant::now();
+        }
+    }
+    if let Some(c) = ckpt {
+        // Settled: the packing is what is kept now (cache and run directory).
+        let _ = std::fs::remove_file(&c.path);
     }
     let g = sol.grains();
     let top = g
@@ -330,6 +387,50 @@ pub fn pluviate(
         from_cache: false,
         settle_time_s: sol.time,
     })
+}
+
+/// Write the pour's state to `c.path` atomically (the checkpoints' format, keyed by the
+/// packing's hash).
+fn save_pour(sol: &Solver, c: &PourCheckpoint, hash: u64) -> Result<(), SetupError> {
+    let mut w = CheckpointWriter::new();
+    w.section("pour");
+    solver_state::save(sol, &mut w);
+    let bytes = w.finish(hash, sol.step);
+    crate::output::write_atomic(&c.path, &bytes).map_err(|e| {
+        SetupError(format!(
+            "cannot write the pour checkpoint {}: {e}",
+            c.path.display()
+        ))
+    })
+}
+
+/// Continue from the pour checkpoint at `c.path`, if there is one. One that cannot be used
+/// (corrupt, or not this pour's) is reported, renamed `*.ckpt.corrupt`, and the pour starts
+/// from the beginning: nothing but time is lost.
+fn resume_pour(sol: &mut Solver, c: &PourCheckpoint, hash: u64) {
+    let Ok(bytes) = std::fs::read(&c.path) else {
+        return;
+    };
+    let loaded = CheckpointReader::open(&bytes, hash).and_then(|mut r| {
+        r.section("pour")?;
+        solver_state::load(sol, &mut r)
+    });
+    match loaded {
+        Ok(()) => eprintln!(
+            "resuming the pour from {} (t = {:.4} s simulated)",
+            c.path.display(),
+            sol.time
+        ),
+        Err(e) => {
+            let aside = c.path.with_extension("ckpt.corrupt");
+            let _ = std::fs::rename(&c.path, &aside);
+            eprintln!(
+                "warning: the pour checkpoint {} cannot be used ({e}; moved to {}): pouring from the start",
+                c.path.display(),
+                aside.display()
+            );
+        }
+    }
 }
 
 /// Bump when the pluviation's bits or the file layout change (4: the DEM forces' summation
@@ -450,7 +551,8 @@ pub fn settled_column(
                     last_status = Some(std::time::Instant::now());
                 }
             };
-            let p = pluviate(s, interrupt, &mut check)?;
+            let ckpt = run_dir.map(|d| PourCheckpoint::in_run_dir(s, d));
+            let p = pluviate_resumable(s, interrupt, &mut check, ckpt.as_ref())?;
             if let Some(path) = &path {
                 write_cache(path, &p)?;
             }

@@ -132,6 +132,10 @@ pub enum RunError {
     },
     #[error("interrupted at step {step}, t = {t_s} s; checkpoint written; resume with: talus run --resume {}", shell_quote(.dir))]
     Interrupted { step: u64, t_s: f64, dir: PathBuf },
+    /// Interrupted while the simulation was being set up (a DEM pour, which saves its own
+    /// checkpoint in the run directory).
+    #[error("{why}; resume with: talus run --resume {}", shell_quote(.dir))]
+    InterruptedSetup { why: String, dir: PathBuf },
     #[error("cannot resume {}: {why}", .dir.display())]
     Resume { dir: PathBuf, why: String },
     #[error("cannot resume from {}: {source}", .path.display())]
@@ -310,10 +314,26 @@ where
             )));
         }
         if !opts.quiet {
-            eprintln!(
-                "no checkpoint in {} (the run stopped before its first one): starting it again from its scene.toml",
-                dir.join("checkpoints").display()
-            );
+            let pouring = std::fs::read_dir(dir)
+                .into_iter()
+                .flatten()
+                .flatten()
+                .any(|e| {
+                    let n = e.file_name();
+                    let n = n.to_string_lossy();
+                    n.starts_with("dem-pour-") && n.ends_with(".ckpt")
+                });
+            if pouring {
+                eprintln!(
+                    "{} stopped during its pour: starting it again from its scene.toml, with the pour's checkpoint",
+                    dir.display()
+                );
+            } else {
+                eprintln!(
+                    "no checkpoint in {} (the run stopped before its first one): starting it again from its scene.toml",
+                    dir.join("checkpoints").display()
+                );
+            }
         }
         let mut restart = opts.clone();
         restart.scene_name = status_scene_name(dir).unwrap_or_else(|| opts.scene_name.clone());
@@ -361,10 +381,12 @@ fn status_scene_name(dir: &Path) -> Option<String> {
 }
 
 /// Before a restart from scene.toml, what to keep of the stopped start: the scene itself
-/// (the caller has read it) and the settled DEM packing (keyed by the scene and
-/// checksummed: a restart need not pour again).
+/// (the caller has read it), the settled DEM packing (keyed by the scene and checksummed: a
+/// restart need not pour again) and the checkpoint of an unfinished pour (which it resumes).
 fn kept_for_restart(name: &str) -> bool {
-    name == "scene.toml" || (name.starts_with("dem-packing-") && name.ends_with(".bin"))
+    name == "scene.toml"
+        || (name.starts_with("dem-packing-") && name.ends_with(".bin"))
+        || (name.starts_with("dem-pour-") && name.ends_with(".ckpt"))
 }
 
 /// `path` as a shell word: unchanged when it holds only characters no shell treats
@@ -478,6 +500,7 @@ fn failed_status(e: &RunError) -> Status {
             s.step = *step;
             s.t_s = *t_s;
         }
+        RunError::InterruptedSetup { .. } => s.status = RunState::Interrupted,
         _ => {}
     }
     s
@@ -573,7 +596,21 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         resume: Option<(PathBuf, Vec<u8>)>,
     ) -> Result<Summary, RunError> {
         let started = Instant::now();
-        let mut sim = build(self.scene)?;
+        let mut sim = build(self.scene).map_err(|e| {
+            let interrupted = self
+                .opts
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::Relaxed));
+            if interrupted {
+                RunError::InterruptedSetup {
+                    why: e.0,
+                    dir: self.dir.root().to_path_buf(),
+                }
+            } else {
+                RunError::Setup(e)
+            }
+        })?;
         let out = self.scene.output();
         // Frames at k·t_f,est/(N − 1), k = 0, 1, …; the one at t_n = 1 is the stop's own frame.
         let mut c = Cadences {
