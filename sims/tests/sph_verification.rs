@@ -4,6 +4,7 @@
 use talus_sims::scene::{FieldError, SceneSpec, WallMotion};
 use talus_sims::sim::{SetupOptions, Simulation};
 use talus_sims::sph::kernel::CubicSpline;
+use talus_sims::sph::scene::WallStress;
 use talus_sims::sph::{InitialStress, SphScene, SphSimulation};
 
 /// A small scene: the paper's physics at `dx`, wall `release` unless stated.
@@ -220,4 +221,99 @@ fn elastic_column_at_rest_is_geostatic() {
         (ratio / (nu / (1.0 - nu)) - 1.0).abs() < 0.2,
         "σ_xx/σ_zz = {ratio}"
     );
+}
+
+/// Σσ_rr/Σσ_zz and Σσ_zz/Σ(−ρ g (h − z)) over the particles at mid-height
+/// (0.25 h < z < 0.75 h) whose radius passes `near`, and how many there are.
+fn mid_height_state(
+    x: &[[f64; 3]],
+    sigma: &[[f64; 6]],
+    h: f64,
+    rho: f64,
+    near: impl Fn(f64) -> bool,
+) -> (f64, f64, usize) {
+    let (mut s_rr, mut s_zz, mut geo, mut n) = (0.0, 0.0, 0.0, 0);
+    for (x, s) in x.iter().zip(sigma) {
+        let r = x[0].hypot(x[1]);
+        if near(r) && x[2] > 0.25 * h && x[2] < 0.75 * h {
+            let (c, sn) = (x[0] / r, x[1] / r);
+            s_rr += c * c * s[0] + sn * sn * s[1] + 2.0 * c * sn * s[3];
+            s_zz += s[2];
+            geo += -rho * 9.81 * (h - x[2]);
+            n += 1;
+        }
+    }
+    (s_rr / s_zz, s_zz / geo, n)
+}
+
+/// `numerics.wall_stress` against the earth pressures of a column beside a wall. A column
+/// settled under gravity against the fixed wall, then the wall moved away by 5e-4 r_i, well
+/// past the lateral strain the soil needs to reach the active state (about
+/// (K0 − K_a) σ_v / E' ≈ 1e-4 r_i here):
+/// - the soil within one spacing of the wall goes from near the at-rest K0 = ν/(1 − ν) to
+///   Rankine's active K_a = (1 − sin φ)/(1 + sin φ) (σ_rr/σ_zz within 15 %), with either wall;
+/// - the geostatic wall's particles keep K0 exactly;
+/// - the evolving wall's particles carry the radial stress of the soil beside them at rest
+///   (within 20 %) and unload with it when the wall moves (by more than 20 %).
+///
+/// Measured (Δx = 1 cm, 5 layers; stresses over Σ ρ g (h − z)): with the evolving wall, the
+/// soil beside it has K = 0.49 at rest and 0.32 after the move, σ_rr 0.43 → 0.21; the wall
+/// particles σ_rr 0.40 → 0.28, K 0.51 → 0.56 (their σ_zz falls faster: the one-sided support
+/// of a wall particle sees the soil's shear against the no-slip wall). With the geostatic
+/// wall the soil beside it has K = 0.58 at rest and 0.33 after the move.
+#[test]
+fn wall_stress_models_against_at_rest_and_active_earth_pressure() {
+    let dx = 0.01;
+    let mut s = small(0.5, 0.1, dx);
+    s.material.bulk_modulus_pa = 2.0e5;
+    s.numerics.initial_stress = InitialStress::Zero;
+    let nu = s.material.poisson_ratio;
+    let k0 = nu / (1.0 - nu);
+    s.numerics.k0 = Some(k0);
+    s.numerics.settle_time_s = 0.12;
+    s.numerics.settle_damping_per_s = 60.0;
+    s.wall.motion = WallMotion::Radial;
+    let u_r = 1e-3;
+    s.wall.u_r_m_per_s = Some(u_r);
+    let phi = s.material.friction_deg.to_radians();
+    let k_a = (1.0 - phi.sin()) / (1.0 + phi.sin());
+    let (rho, h, r_i) = (s.material.density_kg_per_m3, 5.0 * dx, 0.1);
+    for wall in [WallStress::Evolving, WallStress::Geostatic] {
+        s.numerics.wall_stress = wall;
+        let mut sim = SphSimulation::new(&s, &SetupOptions::default()).unwrap();
+        let state = |sim: &SphSimulation, r_w: f64| {
+            let (xw, sw) = sim.active_wall();
+            let on_wall = mid_height_state(xw, sw, h, rho, |r| r < r_w + 0.5 * dx);
+            let xs = &sim.view().position[..sim.soil_particles()];
+            let beside = mid_height_state(xs, sim.stresses(), h, rho, |r| r > r_w - dx);
+            (on_wall, beside)
+        };
+        let (wall_rest, soil_rest) = state(&sim, r_i);
+        while sim.progress().time_s < 5e-4 * r_i / u_r {
+            sim.step().unwrap();
+        }
+        let (wall_moved, soil_moved) = state(&sim, r_i + u_r * sim.progress().time_s);
+        let what = format!(
+            "{wall:?}: wall {wall_rest:?} -> {wall_moved:?}, soil beside {soil_rest:?} -> {soil_moved:?} (K0 {k0:.3}, K_a {k_a:.3})"
+        );
+        assert!(wall_rest.2 > 10 && soil_rest.2 > 50, "{what}");
+        assert!((soil_rest.0 / k0 - 1.0).abs() < 0.4, "{what}");
+        assert!((soil_moved.0 / k_a - 1.0).abs() < 0.15, "{what}");
+        match wall {
+            WallStress::Geostatic => {
+                assert!(
+                    (wall_rest.0 - k0).abs() < 1e-9 && (wall_moved.0 - k0).abs() < 1e-9,
+                    "{what}"
+                );
+                assert!((wall_moved.1 - 1.0).abs() < 1e-9, "{what}");
+            }
+            WallStress::Evolving => {
+                // σ_rr / Σ(−ρ g (h − z)): what pushes the soil radially.
+                let push = |st: (f64, f64, usize)| st.0 * st.1;
+                let (at_rest, moved) = (push(wall_rest), push(wall_moved));
+                assert!((at_rest / push(soil_rest) - 1.0).abs() < 0.2, "{what}");
+                assert!(moved > 0.0 && moved < 0.8 * at_rest, "{what}");
+            }
+        }
+    }
 }

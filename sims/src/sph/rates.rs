@@ -70,6 +70,9 @@ pub struct Params {
     pub dd: f64,
     /// η² = 0.01 h², the regularisation of ψ_ij.
     pub dd_eta2: f64,
+    /// `numerics.wall_stress = "evolving"`: wall particles get rates from their soil
+    /// neighbours, and soil continuity includes the wall particles.
+    pub wall_evolves: bool,
 }
 
 /// What one particle has summed so far.
@@ -302,10 +305,11 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     let g = [d[0] * gw, d[1] * gw, d[2] * gw];
     let vij = [vi[0] - j.v[0], vi[1] - j.v[1], vi[2] - j.v[2]];
     let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
-    // Eq. (3): dρ_i/dt = Σ m_j v_ij · ∇_i W_ij, over soil (and ghost) images only for a soil
-    // particle: the wall is not soil mass, and a receding wall would otherwise "stretch"
-    // the soil next to it (a known artefact of dynamic boundaries in continuity).
-    if !(SOIL_I && j.wall) {
+    // Eq. (3): dρ_i/dt = Σ m_j v_ij · ∇_i W_ij. With a geostatic wall, over soil (and ghost)
+    // images only for a soil particle: the wall is not soil mass, and a receding wall would
+    // otherwise "stretch" the soil next to it (a known artefact of dynamic boundaries in
+    // continuity). An evolving wall is summed over, as in Crespo et al. 2007.
+    if !(SOIL_I && j.wall && !p.wall_evolves) {
         let vr = match j.v_rho {
             Some(v) => [vi[0] - v[0], vi[1] - v[1], vi[2] - v[2]],
             None => vij,
@@ -457,10 +461,69 @@ fn sweep<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const D
     out.par_iter_mut().enumerate().for_each(|(j, o)| {
         *o = if j < ns {
             gather::<AV, AS, PL, JA, DD>(f, &d, nl, hp, p, j)
+        } else if p.wall_evolves {
+            gather_wall::<PL, JA, DD>(f, &d, hp, p, j)
         } else {
             Rate::default()
         };
     });
+}
+
+/// The rates of wall particle j under `numerics.wall_stress = "evolving"`: continuity, the
+/// velocity gradient and Eq. (15) from its soil neighbours (incoming, ascending i) and
+/// their floor ghosts, as for soil; no acceleration (its motion is prescribed). Wall–wall
+/// pairs are left out, as Crespo et al. 2007's boundary particles see fluid only: the
+/// expanding wall's own hoop stretching (u_r/r) is a prescribed motion, not a strain of soil.
+fn gather_wall<const PL: bool, const JA: bool, const DD: bool>(
+    f: &Fields<'_>,
+    d: &Derived<'_>,
+    hp: &HalfPairs,
+    p: &Params,
+    j: usize,
+) -> Rate {
+    let mut acc = Acc::default();
+    let (xj, vj, rho_j) = (&f.x[j], &f.v[j], f.rho[j]);
+    let sig_over = &d.sig_over[j];
+    let two_h = p.kernel.support();
+    for &(_, i) in hp.incoming_of(j) {
+        let i = i as usize;
+        if i >= f.n_soil {
+            continue;
+        }
+        let (xi, vi) = (f.x[i], f.v[i]);
+        let image = |x: [f64; 3], v: [f64; 3], v_rho: Option<[f64; 3]>| Image {
+            x,
+            v,
+            rho: f.rho[i],
+            sig_over: &d.sig_over[i],
+            mass: f.mass[i],
+            vol: d.vol[i],
+            r_as: None,
+            wall: false,
+            v_rho,
+        };
+        pair::<false, false, false, DD>(
+            &mut acc,
+            p,
+            xj,
+            vj,
+            rho_j,
+            sig_over,
+            None,
+            image(xi, vi, None),
+        );
+        if p.floor && xj[2] + xi[2] < two_h {
+            let ghost = image(
+                [xi[0], xi[1], -xi[2]],
+                [-vi[0], -vi[1], -vi[2]],
+                Some([vi[0], vi[1], -vi[2]]),
+            );
+            pair::<false, false, false, DD>(&mut acc, p, xj, vj, rho_j, sig_over, None, ghost);
+        }
+    }
+    let mut r = finish::<PL, JA>(&acc, &f.sigma[j], p);
+    r.acc = [0.0; 3];
+    r
 }
 
 /// Pass 1 over soil rows `range` (split in halves with `rayon::join`, so each task owns its
@@ -716,11 +779,45 @@ mod tests {
         let two_h = p.kernel.support();
         (0..f.x.len())
             .map(|i| {
-                if i >= f.n_soil {
+                if i >= f.n_soil && !p.wall_evolves {
                     return Rate::default();
                 }
                 let (xi, vi, rho_i) = (&f.x[i], &f.v[i], f.rho[i]);
                 let sig_over = over_rho2(&f.sigma[i], rho_i);
+                if i >= f.n_soil {
+                    // An evolving wall particle: its soil neighbours and their ghosts.
+                    let mut acc = Acc::default();
+                    for j in 0..f.n_soil {
+                        let (xj, vj) = (f.x[j], f.v[j]);
+                        let sig_over_j = over_rho2(&f.sigma[j], f.rho[j]);
+                        let image = |x, v, v_rho| Image {
+                            x,
+                            v,
+                            rho: f.rho[j],
+                            sig_over: &sig_over_j,
+                            mass: f.mass[j],
+                            vol: f.mass[j] / f.rho[j],
+                            r_as: None,
+                            wall: false,
+                            v_rho,
+                        };
+                        for im in [
+                            image(xj, vj, None),
+                            image(
+                                [xj[0], xj[1], -xj[2]],
+                                [-vj[0], -vj[1], -vj[2]],
+                                Some([vj[0], vj[1], -vj[2]]),
+                            ),
+                        ] {
+                            pair::<true, true, false, true>(
+                                &mut acc, p, xi, vi, rho_i, &sig_over, None, im,
+                            );
+                        }
+                    }
+                    let mut r = finish::<true, true>(&acc, &f.sigma[i], p);
+                    r.acc = [0.0; 3];
+                    return r;
+                }
                 let r_i = tensile_stress::<true>(f, i);
                 let mut acc = Acc::default();
                 for j in 0..f.x.len() {
@@ -830,6 +927,7 @@ mod tests {
             floor,
             dd: 2.0 * 0.1 * h * c0,
             dd_eta2: 0.01 * h * h,
+            wall_evolves: false,
         }
     }
 
@@ -851,6 +949,17 @@ mod tests {
     /// tensile, so the artificial stress acts), next to a row of wall particles.
     #[test]
     fn half_list_sweep_matches_brute_force_over_all_pairs() {
+        sweep_matches_brute_force(false);
+    }
+
+    /// The same with an evolving wall: wall particles get rates from their soil neighbours,
+    /// and soil continuity includes the wall.
+    #[test]
+    fn half_list_sweep_with_an_evolving_wall_matches_brute_force() {
+        sweep_matches_brute_force(true);
+    }
+
+    fn sweep_matches_brute_force(wall_evolves: bool) {
         let dx = 0.01;
         let mut u = uniform(0x9e37_79b9_7f4a_7c15);
         let (mut x, mut v, mut rho, mut sigma, mut mass) = (vec![], vec![], vec![], vec![], vec![]);
@@ -892,7 +1001,8 @@ mod tests {
             tensile.iter().filter(|t| **t).count() > 10,
             "the artificial stress must act"
         );
-        let p = params(dx, 10.0, 0.1, 9.81, true);
+        let mut p = params(dx, 10.0, 0.1, 9.81, true);
+        p.wall_evolves = wall_evolves;
         let f = Fields {
             x: &x,
             v: &v,
@@ -949,6 +1059,12 @@ mod tests {
         assert_eq!(max_phi(&out), max_phi(&want), "max phi");
         assert!(max_phi(&out) > 0.0);
         assert!(out.iter().any(|r| r.touches_wall) && s_acc > 0.0);
+        let wall_rates = out[n_soil..].iter().filter(|r| r.dsig != ZERO).count();
+        assert_eq!(
+            wall_rates > 0,
+            wall_evolves,
+            "{wall_rates} wall particles with rates"
+        );
     }
 
     /// dρ/dt of soil at rest (v = 0, σ = 0, so continuity adds nothing) on the lattice `x`

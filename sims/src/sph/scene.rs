@@ -122,6 +122,26 @@ impl Default for EffectsSpec {
     }
 }
 
+/// What the wall particles' density and stress do (`numerics.wall_stress`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallStress {
+    /// They keep the geostatic state of the column at their height for the whole run, and
+    /// soil continuity leaves them out.
+    #[default]
+    Geostatic,
+    /// They integrate continuity (Eq. 3) and the Drucker–Prager stress rate (Eq. 15, with
+    /// Bui's corrections) from their soil neighbours, like soil, with prescribed positions
+    /// and velocities, and soil continuity includes them: the dynamic boundary of Crespo et
+    /// al. 2007, whose boundary particles sum over fluid neighbours only, as the paper
+    /// describes its wall ("treated similar to other soil particles").
+    Evolving,
+}
+
+fn is_geostatic_wall(w: &WallStress) -> bool {
+    *w == WallStress::Geostatic
+}
+
 /// How the stress starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -169,6 +189,10 @@ pub struct NumericsSpec {
     pub settle_damping_per_s: f64,
     /// Number of wall particle layers, ≥ 1; default ceil(2h/Δx).
     pub wall_layers: Option<u32>,
+    /// The wall particles' density and stress: "geostatic" (kept) or "evolving" (integrated
+    /// like soil). Default "geostatic".
+    #[serde(skip_serializing_if = "is_geostatic_wall")]
+    pub wall_stress: WallStress,
     /// Neighbour-list skin / Δx, in [0, 1]: the list is rebuilt when a particle has moved
     /// half the skin.
     pub skin_over_dx: f64,
@@ -191,6 +215,7 @@ impl Default for NumericsSpec {
             settle_time_s: 0.0,
             settle_damping_per_s: 0.0,
             wall_layers: None,
+            wall_stress: WallStress::Geostatic,
             skin_over_dx: 0.2,
         }
     }

@@ -8,7 +8,7 @@ use super::kernel::CubicSpline;
 use super::lattice;
 use super::monaghan_artificial_viscosity::ArtificialViscosity;
 use super::rates::{self, Fields, HalfPairs, Params, Rate};
-use super::scene::{InitialStress, SphScene, GRAVITY};
+use super::scene::{InitialStress, SphScene, WallStress, GRAVITY};
 use super::state::{Columns, Optional, WallStore};
 use super::tensor::Sym;
 use super::timestep;
@@ -30,14 +30,15 @@ const FLOOR_CONTACT_OVER_DX: f64 = 0.4;
 
 /// A running SPH simulation of one scene.
 ///
-/// Wall particles (brief §A9) are dynamic boundary particles with imposed kinematics
-/// (v = u_r e_r) that push the soil through the stress term of Eq. (4) and take part in its
-/// strain rate (a no-slip, frictional wall, as the paper says). Unlike Crespo et al.'s
-/// dynamic boundary, their density and stress are not integrated: they keep the geostatic
-/// state of the column at their height (always, whatever `initial_stress` the soil starts
-/// from). Integrated with the soil's law, their stress relaxed to the cohesionless apex
-/// (σ = 0) as the wall receded, and soil then passed through the wall. Soil that reaches the
-/// wall surface, or the floor, is also put back on it (hard no-penetration).
+/// Wall particles are dynamic boundary particles (Crespo et al. 2007) with imposed
+/// kinematics (v = u_r e_r) that push the soil through the stress term of Eq. (4) and take
+/// part in its strain rate (a no-slip, frictional wall, as the paper says). Their density
+/// and stress follow `numerics.wall_stress`: "geostatic" keeps the geostatic state of the
+/// column at their height (whatever `initial_stress` the soil starts from); "evolving"
+/// integrates them from their soil neighbours like soil ([`rates`]), as the paper describes
+/// its wall. Either way, soil that reaches the wall surface, or the floor, is put back on
+/// it (hard no-penetration): integrated stress relaxes towards the cohesionless apex (σ = 0)
+/// as the wall recedes, and without the clamp soil passed through the wall.
 pub struct SphSimulation {
     n_soil: usize,
     dx: f64,
@@ -204,6 +205,7 @@ impl SphSimulation {
             floor: true,
             dd: 2.0 * n.density_diffusion_delta * h * sound_speed,
             dd_eta2: 0.01 * h * h,
+            wall_evolves: n.wall_stress == WallStress::Evolving,
         };
         let mut sim = Self {
             n_soil,
@@ -593,6 +595,12 @@ impl SphSimulation {
     /// Wall particles currently in the neighbour search (and all that exist).
     pub fn wall_particles(&self) -> (usize, usize) {
         (self.active.len(), self.wall.len())
+    }
+
+    /// Positions [m] and stresses [Pa] of the wall particles in the neighbour search now.
+    pub fn active_wall(&self) -> (&[[f64; 3]], &[Sym]) {
+        let ns = self.n_soil;
+        (&self.p.x[ns..], &self.p.sigma[ns..])
     }
 
     /// Stresses of the soil particles [Pa], `[xx, yy, zz, xy, yz, zx]`.
