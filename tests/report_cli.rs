@@ -167,3 +167,28 @@ fn the_standalone_binary_is_the_same_entry_point() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(base.join("out/report.json").is_file());
 }
+
+/// `--out` naming a run directory (its own or another) is refused before anything is
+/// written: the run's files stay as they were.
+#[test]
+fn a_run_directory_is_refused_as_the_output() {
+    let base = fresh("report_cli_out_is_run");
+    let (a, b) = two_runs(&base);
+    let before: Vec<_> = std::fs::read_dir(&a)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let (ok, _, stderr) = talus(&[&a, &b, Path::new("--out"), &a]);
+    assert!(!ok);
+    assert!(stderr.contains("is a run directory"), "{stderr}");
+    assert!(
+        stderr.contains(&a.join("report").display().to_string()),
+        "{stderr}"
+    );
+    let after: Vec<_> = std::fs::read_dir(&a)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(before.len(), after.len(), "{after:?}");
+    assert!(!a.join("index.html").exists() && !a.join("figures").exists());
+}

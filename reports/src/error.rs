@@ -36,6 +36,14 @@ pub enum ReportError {
     /// A figure could not be drawn.
     #[error("figure {name}: {why}")]
     Figure { name: String, why: String },
+    /// The output directory is a run directory: writing the report there would mix it
+    /// with the run's own files.
+    #[error("{out}: is a run directory (it holds {file}); give `--out` a directory of its own, for example {suggest}")]
+    OutIsRun {
+        out: PathBuf,
+        file: String,
+        suggest: PathBuf,
+    },
     /// The theory rejected an input (aspect ratio or repose angle out of range).
     #[error("theory: {0}")]
     Theory(String),

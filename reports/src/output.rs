@@ -23,6 +23,21 @@ fn write(path: &Path, text: &str) -> Result<(), ReportError> {
     })
 }
 
+/// A run directory (docs/run-directory.md: status.json, summary.json or scene.toml) is never
+/// a report's output: its summary and figures would mix with the run's files.
+fn refuse_run_directory(out: &Path) -> Result<(), ReportError> {
+    for file in ["status.json", "summary.json", "scene.toml"] {
+        if out.join(file).is_file() {
+            return Err(ReportError::OutIsRun {
+                out: out.to_path_buf(),
+                file: file.into(),
+                suggest: out.join("report"),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Build the report and figures in memory (no files written).
 pub fn assemble(runs: &[Run], notes: &[String]) -> Result<(Report, Vec<Figure>), ReportError> {
     let report = report::build(runs, notes)?;
@@ -32,6 +47,7 @@ pub fn assemble(runs: &[Run], notes: &[String]) -> Result<(Report, Vec<Figure>),
 
 /// Report on already loaded runs (possibly none) into `out`.
 pub fn write_report(runs: &[Run], notes: &[String], out: &Path) -> Result<Outputs, ReportError> {
+    refuse_run_directory(out)?;
     let (report, figs) = assemble(runs, notes)?;
     let fig_dir = out.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|e| ReportError::Write {
