@@ -17,6 +17,7 @@ pub mod theory;
 pub use error::ReportError;
 pub mod cli;
 pub mod html;
+pub mod markdown;
 pub mod output;
 pub mod study;
 pub mod sweep;

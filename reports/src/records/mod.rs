@@ -77,18 +77,26 @@ pub fn load_run(dir: &Path) -> Result<Run, ReportError> {
 /// Load every run, in the order given, each directory once however often (and however
 /// spelt) it is given; the first failure stops the report.
 pub fn load_runs(dirs: &[PathBuf]) -> Result<Vec<Run>, ReportError> {
+    unique_dirs(dirs)?
+        .into_iter()
+        .map(|d| load_run(d))
+        .collect()
+}
+
+/// The directories given, in order, each once however often (and however spelt) it is
+/// given; an error when none is.
+pub fn unique_dirs(dirs: &[PathBuf]) -> Result<Vec<&PathBuf>, ReportError> {
     if dirs.is_empty() {
         return Err(ReportError::NoRuns);
     }
     let mut seen = Vec::new();
-    let mut runs = Vec::new();
+    let mut out = Vec::new();
     for d in dirs {
         let key = std::fs::canonicalize(d).unwrap_or_else(|_| d.clone());
-        if seen.contains(&key) {
-            continue;
+        if !seen.contains(&key) {
+            seen.push(key);
+            out.push(d);
         }
-        seen.push(key);
-        runs.push(load_run(d)?);
     }
-    Ok(runs)
+    Ok(out)
 }

@@ -93,7 +93,7 @@ pub fn check_status(dir: &Path) -> Result<(), ReportError> {
 
 /// "killed" for a "running" whose run-directory lock (`DIR/.lock`, an OS lock its writer
 /// holds while it lives) no process holds: the writer died without a word.
-fn killed_if_unlocked(dir: &Path, status: String) -> String {
+pub(crate) fn killed_if_unlocked(dir: &Path, status: String) -> String {
     let held = std::fs::File::open(dir.join(".lock"))
         .is_ok_and(|f| matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
     if status == "running" && !held {
