@@ -258,9 +258,8 @@ fn mid_height_state(
 ///
 /// Measured (Δx = 1 cm, 5 layers; stresses over Σ ρ g (h − z)): with the evolving wall, the
 /// soil beside it has K = 0.49 at rest and 0.32 after the move, σ_rr 0.43 → 0.21; the wall
-/// particles σ_rr 0.40 → 0.28, K 0.51 → 0.56 (their σ_zz falls faster: the one-sided support
-/// of a wall particle sees the soil's shear against the no-slip wall). With the geostatic
-/// wall the soil beside it has K = 0.58 at rest and 0.33 after the move.
+/// particles σ_rr 0.40 → 0.18, K 0.51 → 0.48. With the geostatic wall the soil beside it has
+/// K = 0.54 at rest and 0.29 after the move, while the wall particles keep K0 = 0.43.
 #[test]
 fn wall_stress_models_against_at_rest_and_active_earth_pressure() {
     let dx = 0.01;
@@ -296,6 +295,7 @@ fn wall_stress_models_against_at_rest_and_active_earth_pressure() {
         let what = format!(
             "{wall:?}: wall {wall_rest:?} -> {wall_moved:?}, soil beside {soil_rest:?} -> {soil_moved:?} (K0 {k0:.3}, K_a {k_a:.3})"
         );
+        eprintln!("{what}");
         assert!(wall_rest.2 > 10 && soil_rest.2 > 50, "{what}");
         assert!((soil_rest.0 / k0 - 1.0).abs() < 0.4, "{what}");
         assert!((soil_moved.0 / k_a - 1.0).abs() < 0.15, "{what}");

@@ -71,7 +71,7 @@ pub struct Params {
     /// η² = 0.01 h², the regularisation of ψ_ij.
     pub dd_eta2: f64,
     /// `numerics.wall_stress = "evolving"`: wall particles get rates from their soil
-    /// neighbours, and soil continuity includes the wall particles.
+    /// neighbours.
     pub wall_evolves: bool,
 }
 
@@ -305,11 +305,12 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     let g = [d[0] * gw, d[1] * gw, d[2] * gw];
     let vij = [vi[0] - j.v[0], vi[1] - j.v[1], vi[2] - j.v[2]];
     let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
-    // Eq. (3): dρ_i/dt = Σ m_j v_ij · ∇_i W_ij. With a geostatic wall, over soil (and ghost)
-    // images only for a soil particle: the wall is not soil mass, and a receding wall would
-    // otherwise "stretch" the soil next to it (a known artefact of dynamic boundaries in
-    // continuity). An evolving wall is summed over, as in Crespo et al. 2007.
-    if !(SOIL_I && j.wall && !p.wall_evolves) {
+    // Eq. (3): dρ_i/dt = Σ m_j v_ij · ∇_i W_ij, over soil (and ghost) images only for a soil
+    // particle: the wall is not soil mass, and a receding wall would otherwise "stretch" the
+    // soil next to it (a known artefact of dynamic boundaries in continuity). Measured with
+    // an evolving wall summed over (Crespo et al. 2007's form): quick-sph-a5.5 failed at step
+    // 11,404 with a soil density of 0.1 ρ₀ beside the receding wall.
+    if !(SOIL_I && j.wall) {
         let vr = match j.v_rho {
             Some(v) => [vi[0] - v[0], vi[1] - v[1], vi[2] - v[2]],
             None => vij,
@@ -952,8 +953,7 @@ mod tests {
         sweep_matches_brute_force(false);
     }
 
-    /// The same with an evolving wall: wall particles get rates from their soil neighbours,
-    /// and soil continuity includes the wall.
+    /// The same with an evolving wall: wall particles get rates from their soil neighbours.
     #[test]
     fn half_list_sweep_with_an_evolving_wall_matches_brute_force() {
         sweep_matches_brute_force(true);

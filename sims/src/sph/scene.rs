@@ -132,9 +132,10 @@ pub enum WallStress {
     Geostatic,
     /// They integrate continuity (Eq. 3) and the Drucker–Prager stress rate (Eq. 15, with
     /// Bui's corrections) from their soil neighbours, like soil, with prescribed positions
-    /// and velocities, and soil continuity includes them: the dynamic boundary of Crespo et
-    /// al. 2007, whose boundary particles sum over fluid neighbours only, as the paper
-    /// describes its wall ("treated similar to other soil particles").
+    /// and velocities: the dynamic boundary of Crespo et al. 2007, whose boundary particles
+    /// sum over fluid neighbours only, as the paper describes its wall ("treated similar to
+    /// other soil particles"). Soil continuity still leaves the wall out (with it, a tall
+    /// column's soil beside the receding wall was torn to 0.1 ρ₀).
     Evolving,
 }
 
