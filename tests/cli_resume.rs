@@ -398,7 +398,7 @@ fn a_run_killed_before_its_first_checkpoint_is_started_again_by_resume() {
     assert_same(&a, &b);
 }
 
-/// SIGHUP (a closed terminal or ssh session) stops the run like SIGINT: a checkpoint,
+/// SIGHUP (a closed terminal or ssh connection) stops the run like SIGINT: a checkpoint,
 /// status "interrupted", exit 129 and a resume hint that quotes a path with spaces; while
 /// it ran, status.json showed the step of its last checkpoint.
 #[test]

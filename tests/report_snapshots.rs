@@ -1,4 +1,4 @@
-//! Snapshot regression of the report (issue 5): report.json for a fixed synthetic set of runs,
+//! Snapshot regression of the report: report.json for a fixed synthetic set of runs,
 //! the theory fit, and each SVG's structure. Everything is normalised first: numbers rounded to
 //! 6 significant digits, no absolute paths. Correctness of the fits is tested separately
 //! (reports/tests/fits.rs); these snapshots catch unintended changes.

@@ -1,6 +1,7 @@
 //! `talus theory` end to end: snapshots of the JSON and the table, and its error handling.
 //! The numbers' correctness is established by `theory/tests/quadrature.rs`; the snapshots guard
-//! against regressions, and the spot checks below tie them to the brief's independent table.
+//! against regressions, and the spot checks below tie them to an independent quadrature of the
+//! deposit profile (adaptive Simpson, 4 decimals).
 
 use std::process::{Command, Output};
 
@@ -38,7 +39,7 @@ fn json_snapshot_at_25_degrees() {
     let json = stdout_of(&args);
     insta::assert_snapshot!("theory_json_25deg", json);
 
-    // Spot checks against the brief's §C table (independent Python quadrature).
+    // Spot checks against an independent quadrature of the profile (α_r = 25°, 4 decimals).
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 6);

@@ -35,10 +35,10 @@ pub mod dynamic {
 mod tests {
     use super::*;
 
-    /// Table of brief §C at α_r = 25° (independent numerical integration there): checks the
+    /// An independent quadrature of the deposit profile at α_r = 25° (4 decimals): checks the
     /// adapter passes the right arguments through.
     #[test]
-    fn matches_the_brief_table() {
+    fn matches_an_independent_quadrature() {
         for (a, h, ro, d, de) in [
             (0.55, 0.5500, 0.5300, 0.6365, 0.3697),
             (2.0, 1.0927, 1.3433, 1.3056, 0.7268),

@@ -1,5 +1,5 @@
-//! Fit correctness against independent results (issue 5): a noisy synthetic cone, synthetic
-//! power-law data, and the theory curve's law from the physics brief (§C: 0.893 a^0.551).
+//! Fit correctness against independent results : a noisy synthetic cone, synthetic
+//! power-law data, and the power law of the corrected Eqs. 21–22 (0.893 a^0.551 over [0.5, 5.5]).
 
 use talus_reports::fit::power_law::fit_power_law;
 use talus_reports::fit::repose::fit_repose;
@@ -160,7 +160,7 @@ fn power_law_rejects_bad_data_with_a_named_error() {
 
 #[test]
 fn theory_fit_over_the_paper_range_gives_k_0_9_n_0_55() {
-    // Physics brief §C: over a in [0.5, 5.5] the theory curve fits 0.893 a^0.551, R² = 0.9998;
+    // Over a in [0.5, 5.5] the corrected Eqs. 21–22 at α_r = 25° fit 0.893 a^0.551, R² = 0.9998;
     // over the paper's [0.55, 5.5], an independent Python fit gives 0.8940 a^0.5503, R² 0.99976.
     let t = theory_report([0.5, 5.5], 25.0, 200)
         .unwrap()

@@ -1,4 +1,4 @@
-//! Acceptance of the quick preset `quick-dem-a0.55` (issue 4): a truncated cone whose flat
+//! Acceptance of the quick preset `quick-dem-a0.55`: a truncated cone whose flat
 //! top stays at the initial height, h_f/r_i = 0.55 ± 0.05, α_r in 20°–30°, zero escapes.
 
 use std::path::PathBuf;
@@ -21,14 +21,13 @@ fn preset(name: &str) -> DemScene {
 /// Ignored by default (a minute or two of CPU, over what a CI test may take). Run with
 /// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
 ///
-/// Known state (2026-12-14, session 7): passes. The preset now uses rolling friction
-/// (μ_r = 0.1) instead of the paper's angular-velocity factor and its wall is at I = 4e-3;
-/// `talus run` of the preset (seed 1, 1 thread): complete after 585,840 steps, t_f =
-/// 0.434 s, h_f/r_i = 0.563, runout 0.418 r_i, α_r = 25.4° on the half-bulk solid-fraction
-/// surface (the paper: 24.5 ± 1°). Session 6 failed here at α_r = 35.1° with the factor:
-/// that deposit was not at rest but creeping (E_k ~ 1e-5 E_Pi, E_P still falling), which the
-/// E_k-only stop of then took for rest; run on with the factor, its α_r kept falling (22.8°
-/// at t = 3 s). See the README, "The DEM deposit creeps".
+/// The preset uses rolling friction (μ_r = 0.1) instead of the paper's angular-velocity
+/// factor and its wall is at I = 4e-3; `talus run` of the preset (seed 1, 1 thread): complete
+/// after 585,840 steps, t_f = 0.434 s, h_f/r_i = 0.563, runout 0.418 r_i, α_r = 25.4° on the
+/// half-bulk solid-fraction surface (the paper: 24.5 ± 1°). With the paper's factor instead,
+/// the deposit is not at rest but creeps (E_k ~ 1e-5 E_Pi, E_P still falling) and a stop on
+/// E_k alone reads α_r = 35.1°, which keeps falling if run on (22.8° at t = 3 s); see
+/// docs/rotational-resistance.md.
 #[test]
 #[ignore = "acceptance run of a preset: minutes of CPU"]
 fn quick_dem_a055_deposit() {

@@ -134,7 +134,7 @@ fn stays_stable(mut sim: DemSimulation, steps: usize, ke_max: f64, what: &str) {
         .all(|p| p.iter().all(|x| x.is_finite())));
 }
 
-/// Hard cases stay stable (issue 4): large initial overlaps, a high-speed impact, a = 2,
+/// Hard cases stay stable: large initial overlaps, a high-speed impact, a = 2,
 /// zero friction, the time step at its bound, a wall far faster than quasi-static.
 #[test]
 fn hard_cases_are_stable() {

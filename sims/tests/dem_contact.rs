@@ -1,4 +1,4 @@
-//! Contact-level verification of the DEM solver against closed-form results (issue 4).
+//! Contact-level verification of the DEM solver against closed-form results.
 
 mod dem_common;
 use dem_common::*;

@@ -1,4 +1,4 @@
-//! Issue 7 "Input": every range rule on the real SPH and DEM scenes, one test per rule.
+//! Input validation: every range rule on the real SPH and DEM scenes, one test per rule.
 //! Each breaks one value of a preset by `--set` and expects the error to name the file, the
 //! `--set`, the field, the value and the valid range; one breaks the file itself and expects
 //! its line and column. None may panic.

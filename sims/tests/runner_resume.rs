@@ -1,4 +1,4 @@
-//! Checkpoint and resume (issue 7): a run interrupted at any step and resumed writes the
+//! Checkpoint and resume: a run interrupted at any step and resumed writes the
 //! same bytes as the uninterrupted run; a corrupt newest checkpoint is skipped for the older
 //! one; a failed checkpoint write loses no checkpoint; the time-step floor is a physics
 //! failure. The toy solver makes these fast; SPH and DEM repeat the bitwise checks with 1,

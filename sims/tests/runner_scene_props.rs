@@ -1,4 +1,4 @@
-//! Property tests (the fuzz target of issue 7): arbitrary text and arbitrary `--set`
+//! Property tests (a fuzz target for the scene loader): arbitrary text and arbitrary `--set`
 //! arguments give a scene or a `SceneError`, never a panic, for the toy, SPH and DEM scenes;
 //! every error names the file. Damaged checkpoints (bytes changed behind a valid checksum,
 //! truncated, extended) are refused or loaded, never a panic.

@@ -1,6 +1,6 @@
-//! Acceptance of the quick SPH presets (issue 3), run to the §3.1 stop with the shared
-//! runner and measured with the shared observables. They run in CI: quick-sph-a0.55 took 63 s
-//! and quick-sph-a2 71 s on one thread of the 2-core machine at load ~3 (2026-12-14).
+//! Acceptance of the quick SPH presets , run to the §3.1 stop with the shared runner
+//! and measured with the shared observables. They run in CI: about a minute each on one
+//! thread (docs/performance.md).
 
 use talus_sims::observables::{deposit_profile, Deposit, Profile};
 use talus_sims::runner::{run_to_completion, StopRule};
@@ -34,7 +34,7 @@ fn run_with_profile(toml_text: &str) -> (SphScene, Deposit, Profile) {
 /// α_r is fitted to the volume-equivalent surface (`observables::volume_surface`). With the
 /// highest particle tops per bin this deposit, five particles high, read 16.1°: that rule is
 /// 2° low on average and up to 5° on lattice cones of five or six rows (tested there).
-/// Measured 2026-12-14: α_r 26.7°, h_f/r_i 0.541, (r_f − r_i)/r_i 0.267. The deposit is not a
+/// This run reads α_r 26.7°, h_f/r_i 0.541, (r_f − r_i)/r_i 0.267. The deposit is not a
 /// straight cone: its flank is convex (about 13° on the shoulder, 30° near a toe two to three
 /// spacings high), and the same preset at slower walls (I = 3e-3 … 5e-4) gave surfaces within
 /// 0.4 Δx of this one but α_r of 26.6°, 22.6° and 17.9°: at this resolution α_r carries about

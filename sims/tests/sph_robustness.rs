@@ -1,4 +1,4 @@
-//! SPH hard cases, failure reporting, determinism and effect switches (issue 3).
+//! SPH hard cases, failure reporting, determinism and effect switches.
 //! Small resolutions and a few hundred steps each.
 
 use talus_sims::scene::WallMotion;

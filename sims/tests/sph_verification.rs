@@ -1,4 +1,4 @@
-//! SPH verification tests (issue 3): each against an analytic or independent expectation.
+//! SPH verification tests: each against an analytic or independent expectation.
 //! Scenes are small (a few hundred to a few thousand particles, a few hundred steps).
 
 use talus_sims::scene::{FieldError, SceneSpec, WallMotion};
@@ -65,10 +65,10 @@ fn estimate_reports_the_paper_counts_and_time_step() {
     assert_eq!(SphScene::paper(5.5).estimate().particles, 17_270);
     // Eqs. 16–18 at rest: 0.2 h / c with h = 6 mm, c = √(4G/3ρ + K/ρ) = 72.42 m/s.
     assert!((e.dt_seconds - 0.2 * 0.006 / 72.42).abs() < 1e-8);
-    // Eq. 19: u_r = I r_i √(g h_i) / d_p with d_p = Δx (brief §E: 5.16e-3 m/s at a = 0.55).
+    // Eq. 19: u_r = I r_i √(g h_i) / d_p with d_p = Δx (5.16e-3 m/s at a = 0.55, I = 1e-3).
     assert!((e.wall_speed_m_per_s - 5.16e-3).abs() < 0.01e-3);
     assert!((e.midi_number - 1e-3).abs() < 1e-12);
-    // Steps to travel r_f − r_i (brief §E: 3.1e5 at a = 0.55, I = 1e-3).
+    // Steps to travel r_f − r_i of Eq. 21b at dt = 1.657e-5 s: 3.1e5 at a = 0.55, I = 1e-3.
     assert!((e.estimated_steps as f64 / 3.1e5 - 1.0).abs() < 0.05);
 }
 

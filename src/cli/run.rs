@@ -2,7 +2,7 @@
 //! write its run directory (docs/run-directory.md); `talus run --resume DIR`: continue an
 //! interrupted or killed run from its newest valid checkpoint.
 //!
-//! Ctrl-C (SIGINT), SIGTERM or SIGHUP (a closed terminal or ssh session): the run stops at
+//! Ctrl-C (SIGINT), SIGTERM or SIGHUP (a closed terminal or ssh connection): the run stops at
 //! the end of its current step, writes a checkpoint, sets status "interrupted" and exits
 //! with 130 (SIGINT, SIGTERM; the code scripts and schedulers already expect) or 129
 //! (SIGHUP, 128 + its number), saying how to resume; a second signal
@@ -147,7 +147,7 @@ pub fn main(args: Args) -> CliResult {
 /// which signal in `signal` (for the exit code); a second one while the flag is set exits
 /// at once. signal-hook rather than ctrlc: it sets atomics from the handler itself
 /// (async-signal-safe, no extra thread) and covers SIGTERM, which batch schedulers send
-/// before killing a job, and SIGHUP, which a closed terminal or ssh session sends.
+/// before killing a job, and SIGHUP, which a closed terminal or ssh connection sends.
 fn install_interrupt_handler(
     flag: &Arc<AtomicBool>,
     signal: &Arc<AtomicUsize>,

@@ -19,7 +19,8 @@ Examples:
   talus theory --repose-deg 25 --aspect 0.55 --aspect 2
   talus theory --range 0.3:5.5:50 --json";
 
-/// The aspect ratios of the paper's simulations and of the brief's table, used when neither
+/// The paper's aspect ratios (0.55, 1, 2, 5.5) with 0.3 below them and 0.81 just above
+/// a_t = 0.8077 (Eq. 23 at 25°), used when neither
 /// `--aspect` nor `--range` is given.
 const DEFAULT_ASPECTS: [f64; 6] = [0.3, 0.55, 0.81, 1.0, 2.0, 5.5];
 

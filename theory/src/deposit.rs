@@ -92,8 +92,8 @@ mod tests {
     }
 
     #[test]
-    fn matches_brief_table_at_25_degrees() {
-        // Brief §C table (independent Python quadrature), 4 decimals.
+    fn matches_an_independent_quadrature_at_25_degrees() {
+        // An independent quadrature of the deposit profile, 4 decimals.
         let t = t25();
         assert!((truncated_cone_radius_ratio(0.55, t) - 1.0 - 0.5300).abs() < 5e-5);
         assert!((truncated_cone_d_over_cbrt_v(0.55, t) - 0.6365).abs() < 5e-5);

@@ -68,7 +68,7 @@ mod tests {
     }
 
     #[test]
-    fn dissipated_fractions_match_brief_table_at_25_degrees() {
+    fn dissipated_fractions_match_an_independent_quadrature_at_25_degrees() {
         let t = 25f64.to_radians().tan();
         assert!((truncated_cone_dissipated_fraction(0.55, t) - 0.3697).abs() < 5e-5);
         assert!((cone_dissipated_fraction(2.0, t) - 0.7268).abs() < 5e-5);

@@ -19,8 +19,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn brief_sph_wall_speed_at_a_055() {
-        // Brief §E: r_i = 4.98 cm, a = 0.55, d_p = 5 mm, I = 1e-3 → u_r = 5.16e-3 m/s.
+    fn sph_wall_speed_at_a_055() {
+        // Eq. 19 by hand: r_i = 4.98 cm, a = 0.55, d_p = 5 mm, I = 1e-3 → u_r = 5.16e-3 m/s.
         let (r_i, d_p) = (0.0498, 0.005);
         let u = wall_speed_from_midi(1e-3, d_p, r_i, 0.55 * r_i, 9.81);
         assert!((u - 5.16e-3).abs() < 0.01e-3, "{u}");

@@ -124,8 +124,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn brief_table_at_25_degrees() {
-        // Brief §C (independent Python quadrature), 4 decimals.
+    fn matches_an_independent_quadrature_at_25_degrees() {
+        // An independent quadrature of the deposit profile, 4 decimals.
         let p = predict(0.55, 25.0).unwrap();
         assert_eq!(p.regime, Regime::TruncatedCone);
         for (got, want) in [
@@ -174,7 +174,7 @@ mod tests {
     }
 
     #[test]
-    fn json_has_exactly_the_issue_keys() {
+    fn json_has_exactly_the_documented_keys() {
         let v = serde_json::to_value(predict(0.3, 25.0).unwrap()).unwrap();
         let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
         keys.sort_unstable();

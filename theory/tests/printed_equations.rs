@@ -145,7 +145,7 @@ fn slip_eq_22a_right_side_misplaces_the_cube_root() {
     // The printed and derived forms coincide only at a = 1 (a^(1/3) = a there).
     let t = tan(25.0);
     assert!(rel(printed::eq22a_right(1.0, t), printed::eq22a_left(1.0, t)) < 1e-15);
-    // Brief §C: 0.9367 printed vs 1.0927 derived at a = 2, 25°.
+    // Eq. 22a: 0.9367 printed vs 1.0927 derived at a = 2, 25°.
     assert!((printed::eq22a_right(2.0, t) - 0.9367).abs() < 5e-5);
 }
 
@@ -177,7 +177,7 @@ fn slip_eq_25b_drops_the_third_under_the_root() {
             );
         }
     }
-    // Brief §C: 0.3175 printed vs 0.3697 derived at a = 0.55, 25°.
+    // Eq. 25b: 0.3175 printed vs 0.3697 derived at a = 0.55, 25°.
     assert!((printed::eq25b(0.55, tan(25.0)) - 0.3175).abs() < 5e-5);
 }
 
@@ -218,7 +218,7 @@ fn eq_24_rounded_constants_hold_only_near_25_degrees() {
 
 #[test]
 fn printed_set_jumps_at_a_t_while_the_derived_set_is_continuous() {
-    // Brief §C: printed h_f 0.8077 → 0.8469, runout 0.7321 → 0.8162, ΔE 0.2887 → 0.5 at a_t.
+    // Printed Eqs. 21–26: h_f 0.8077 → 0.8469, runout 0.7321 → 0.8162, ΔE 0.2887 → 0.5 at a_t.
     let t = tan(25.0);
     let a_t = printed::eq23(t);
     assert!((printed::eq22a_right(a_t, t) - a_t).abs() > 0.03);

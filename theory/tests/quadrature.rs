@@ -1,5 +1,5 @@
 //! The closed forms against an independent quadrature of the deposit shape, to 1e-9 relative,
-//! at the grid a ∈ {0.3, 0.55, 0.81, 1, 2, 5.5} × α_r ∈ {20°, 25°, 30°}.
+//! on the grid a ∈ {0.3, 0.55, 0.81, 1, 2, 5.5} × α_r ∈ {20°, 25°, 30°}.
 
 mod common;
 
@@ -110,8 +110,8 @@ fn volume_and_energy_closed_forms_match_quadrature() {
 }
 
 #[test]
-fn brief_table_is_reproduced_by_quadrature() {
-    // Brief §C (Python quadrature) at 25°, 4 decimals: an independent implementation.
+fn independent_table_is_reproduced_by_quadrature() {
+    // A table from an independent (Python, adaptive Simpson) quadrature at 25°, 4 decimals.
     let rows = [
         (0.3, 0.3000, 0.3043, 0.4358, 0.2107),
         (0.55, 0.5500, 0.5300, 0.6365, 0.3697),

@@ -1,4 +1,4 @@
-//! DEM solver (paper §2.2, §2.3; brief §B): spheres with the PFC linear contact model,
+//! DEM solver (paper §2.2, §2.3; Kermani, Qiu & Li 2015): spheres with the PFC linear contact model,
 //! viscous damping from the restitution, tangential springs with history and a Coulomb
 //! limit, rotational resistance (a decay of ω at a rate per second, or per step as the paper
 //! words it), a frictional floor and a frictionless cylinder

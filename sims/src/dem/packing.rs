@@ -1,6 +1,6 @@
-//! Column generation by pluviation (§2.2.3, brief §B8) and the on-disk packing cache.
+//! Column generation by pluviation (paper §2.2.3) and the on-disk packing cache.
 //!
-//! Protocol (documented defaults, [U] in the brief): N_ins = overfill × N grains, N from the
+//! Protocol (the paper says only "free fall until equilibrium", so these are defaults): N_ins = overfill × N grains, N from the
 //! target porosity, are placed on a jittered square lattice of spacing 1.1 d_max inside the
 //! fixed cylinder of radius r_i, stacked upwards from the floor, and rain down under
 //! gravity with the scene's contact law (deposition friction may differ). The packing is
@@ -333,7 +333,7 @@ pub fn pluviate(
 }
 
 /// Bump when the pluviation's bits or the file layout change (4: the DEM forces' summation
-/// order changed with the direct scatter of 2026-12-14).
+/// order changed with their direct scatter).
 const CACHE_FORMAT: u32 = 4;
 /// The file layout: [`CACHE_FORMAT`]'s, then an FNV-1a 64 checksum of all bytes before it
 /// (the checkpoints' own), so that one flipped bit is found instead of run from. Files of
@@ -346,7 +346,7 @@ const MAGIC: &[u8; 8] = b"TALUSDEM";
 /// which never changes the bits: `sims/tests/dem_bench.rs`, the skin test).
 pub fn cache_key(s: &DemScene) -> String {
     let mut k = s.pour_scene().into_owned();
-    // A fixed value (the default of before 2026-12-14), so that no key moves with the default.
+    // A fixed value (an earlier default), so that no key moves with the default.
     k.numerics.skin_fraction = 0.2;
     k.wall = Default::default();
     k.stop = Default::default();

@@ -226,11 +226,8 @@ pub struct NumericsSpec {
     pub dt_factor: f64,
     /// Verlet-list skin as a fraction of d (rebuilt when a grain moved > skin/2). Default
     /// 0.05 (LAMMPS's bench value is 0.2). The skin never changes the bits
-    /// (`sims/tests/dem_bench.rs`), only the cost: 0.05 d lists 3.15 pairs per grain on the
-    /// settled paper column instead of 4.25 at 0.2 d for the same rare rebuilds, and on the
-    /// quick presets (2 threads, cached columns) it was never slower: quick-dem-a2
-    /// 29.2 and 26.2 s against 30.8 s, quick-dem-release-a2 46.7 and 48.6 s against 49.5 s,
-    /// quick-dem-a0.55 74.7 s against 73.8 s (this machine's noise is ±10 %).
+    /// (`sims/tests/dem_bench.rs`), only the cost: a thinner skin lists fewer pairs per grain
+    /// on a settled column for the same rare rebuilds (measurements: docs/performance.md).
     pub skin_fraction: f64,
 }
 
@@ -667,7 +664,7 @@ mod tests {
     /// N = 10 704 grains at a = 0.55 (the column's volume at porosity 0.42); u_r = 3.11e-3 m/s
     /// at I = 1e-3 (Eq. 19).
     #[test]
-    fn estimate_matches_the_brief_table() {
+    fn estimate_gives_the_paper_grain_count_and_wall_speed() {
         let s = paper(0.55);
         s.validate().unwrap();
         let e = s.estimate();

@@ -35,7 +35,7 @@ mod tests {
         // A 3-4-5 triangle: r_f − r_i = 3, h_i = 4, V_i = 4π.
         let v = d_over_cbrt_v(4.0, 1.0, 4.0);
         assert!((v - 5.0 / (4.0 * std::f64::consts::PI).cbrt()).abs() < 1e-14);
-        // physics brief §C table (α_r = 25°, a = 5.5): runout 2.2830 → d/V^(1/3) = 2.3034.
+        // Eqs. 22b and 24 at α_r = 25°, a = 5.5 (independent quadrature): runout 2.2830 → d/V^(1/3) = 2.3034.
         assert!((d_over_cbrt_v(3.2830, 1.0, 5.5) - 2.3034).abs() < 1e-4);
         // Scale-free: the same shape at another size gives the same number.
         assert!((d_over_cbrt_v(0.1 * 3.2830, 0.1, 0.55) - 2.3034).abs() < 1e-4);

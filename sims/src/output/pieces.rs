@@ -2,7 +2,7 @@
 //!
 //! `summary.json`'s `wall_seconds` adds up the pieces of a run resumed with `--resume`; the
 //! ledger says what each piece ran on, so a cost measured over several machines (a batch
-//! system's time limit, a session that ends) can be read piece by piece: steps, seconds, the
+//! system's time limit, a job that ends) can be read piece by piece: steps, seconds, the
 //! CPU model, the thread count and the build of talus that ran it.
 
 use std::fmt::Write;
@@ -26,7 +26,7 @@ pub struct Piece {
 }
 
 const HEADER: &str = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s,build";
-/// The ledger's header before the `build` column (2026-12-17); such ledgers are still read.
+/// The ledger's older header, without the `build` column; such ledgers are still read.
 const HEADER_V1: &str = "from_step,to_step,wall_seconds,threads,cpu,started_unix_s";
 
 /// pieces.csv text: a header and one row a piece, oldest first.

@@ -598,8 +598,8 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             let mut r = CheckpointReader::open(bytes, self.scene_hash).map_err(err)?;
             e_pi = self.load_runner(&mut r, &mut c).map_err(err)?;
             sim.load_state(&mut r).map_err(err)?;
-            // The stop rule's hold came after the solver's state from 2026-12-14 on; a
-            // checkpoint without it resumes with no hold in progress.
+            // The stop rule's hold follows the solver's state; a checkpoint of an older
+            // layout, without it, resumes with no hold in progress.
             if r.remaining() != 0 {
                 self.load_hold(&mut r).map_err(err)?;
             }

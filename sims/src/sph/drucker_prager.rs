@@ -1,5 +1,5 @@
 //! Drucker–Prager elastoplasticity of Bui et al. (2008), paper Eqs. (5)–(15), with the 3-D
-//! constants of Eqs. (9)–(10) and Bui's two stress corrections (brief §A5, §A6).
+//! constants of Eqs. (9)–(10) and Bui's two stress corrections.
 //!
 //! Sign convention: tension positive. I₁ = tr σ < 0 in compression, P = −I₁/3 (Eq. 6),
 //! s = σ + P δ (Eq. 5), J₂ = ½ s : s.
@@ -36,7 +36,8 @@ pub struct DruckerPrager {
     pub sin_psi: f64,
 }
 
-/// Below this f [Pa] a state counts as elastic (tiSPHi's tolerance, brief §A5).
+/// Below this f [Pa] a state counts as elastic (the tolerance of tiSPHi,
+/// Rabmelon/tiSPHi `solver_sph_dp.py`, an implementation of Bui et al. 2008).
 const YIELD_TOL_PA: f64 = 1e-4;
 
 impl DruckerPrager {
@@ -66,7 +67,7 @@ impl DruckerPrager {
         ]
     }
 
-    /// Eq. (14) generalised to ψ ≥ 0 (brief §A5): the plastic multiplier rate
+    /// Eq. (14) generalised to ψ ≥ 0 (Bui et al. 2008): the plastic multiplier rate
     /// λ̇ = (3 α_φ K tr ε̇ + (G/√J₂) s : ε̇) / (27 α_φ K sin ψ + G), applied only on or
     /// beyond the yield surface and clamped at 0 (elastic unloading). Returns
     /// (the plastic stress-rate correction −λ̇ (9 K sin ψ δ + (G/√J₂) s), λ̇).
@@ -97,13 +98,13 @@ impl DruckerPrager {
     }
 
     /// Rate of the equivalent plastic strain √(2/3 ε̇_p : ε̇_p) with ε̇_p = λ̇ ∂g/∂σ, Eq. (13):
-    /// ∂g/∂σ = s/(2√J₂) + 3 sin ψ δ, so ε̇_p : ε̇_p = λ̇² (½ + 27 sin²ψ) (brief §A5).
+    /// ∂g/∂σ = s/(2√J₂) + 3 sin ψ δ, so ε̇_p : ε̇_p = λ̇² (½ + 27 sin²ψ).
     #[inline]
     pub fn equivalent_plastic_rate(&self, lambda_dot: f64) -> f64 {
         lambda_dot * ((2.0 / 3.0) * (0.5 + 27.0 * self.sin_psi * self.sin_psi)).sqrt()
     }
 
-    /// Bui's corrections (brief §A6), in order: (1) tension cracking: if −α_φ I₁ + k_c < 0,
+    /// Bui et al. (2008)'s corrections, in order: (1) tension cracking: if −α_φ I₁ + k_c < 0,
     /// shift the normal stresses by −(I₁ − k_c/α_φ)/3; (2) scaling back: if
     /// −α_φ I₁ + k_c < √J₂, scale s by r = (−α_φ I₁ + k_c)/√J₂. Returns the corrected stress.
     ///
@@ -180,7 +181,7 @@ mod tests {
         })
     }
 
-    /// Hand values (brief §A1): α_φ(30°) = 0.23094, k_c(c = 1 kPa, 30°) = 2·6·cos30/(√3·2.5)·500.
+    /// Hand values of Eqs. (9)–(10): α_φ(30°) = 0.23094, k_c(c = 1 kPa, 30°) = 2·6·cos30/(√3·2.5)·500.
     #[test]
     fn constants_match_hand_values() {
         let p = 30f64.to_radians();
@@ -224,7 +225,7 @@ mod tests {
     }
 
     proptest! {
-        /// Property (issue 3): after an update followed by Bui's corrections the stress is
+        /// Property: after an update followed by Bui's corrections the stress is
         /// admissible, f ≤ tol, and the mean stress is never tensile beyond the apex
         /// (I₁ ≤ k_c/α_φ).
         #[test]

@@ -1,6 +1,6 @@
 //! The hard floor under the ghost layer: no penetration with Coulomb friction.
 //!
-//! The ghost floor (brief §A8, mirror images with no-slip velocity) carries the soil through
+//! The ghost floor (paper §2.1.2: mirror images with v_g = −v_i, no slip and no penetration) carries the soil through
 //! its stress. Cohesionless soil at the stress apex (σ = 0, the toe of a spreading deposit)
 //! gets no push and no shear from its ghost, so gravity brings it down onto the clamp height,
 //! where without friction it slides on indefinitely: the toe of paper-sph-a0.55 was still

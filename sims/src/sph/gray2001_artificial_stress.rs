@@ -1,5 +1,5 @@
 //! Artificial stress against the tensile instability (Monaghan 2000; Gray, Monaghan & Swift
-//! 2001), as used by Bui et al. (2008) (brief §A7).
+//! 2001), as used by Bui et al. (2008).
 //!
 //! Per particle, R_i = Q diag(R'_k) Qᵀ with R'_k = −ε σ_k / ρ_i² for tensile principal stresses
 //! σ_k > 0, else 0; per pair the momentum bracket gains f_ijⁿ (R_i + R_j) with

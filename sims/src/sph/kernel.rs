@@ -1,4 +1,4 @@
-//! Cubic spline kernel of Monaghan & Lattanzio (1985), 3-D, support 2h (brief §A2).
+//! Cubic spline kernel of Monaghan & Lattanzio (1985), 3-D, support 2h (DualSPHysics wiki §3.1).
 
 use std::f64::consts::PI;
 
@@ -93,7 +93,8 @@ mod tests {
         assert_eq!(k.grad_over_r(0.02), 0.0);
     }
 
-    /// W(0)/W(Δx) = 2.549 at h = 1.2 Δx (brief §A2: the artificial-stress exponent 2.55).
+    /// W(0)/W(Δx) = 2.549 at h = 1.2 Δx (the artificial-stress exponent 2.55:
+    /// Monaghan 2000 ties n to W(0)/W(Δx)).
     #[test]
     fn ratio_at_one_spacing() {
         let k = CubicSpline::new(1.2);

@@ -1,6 +1,6 @@
 //! Initial particle layouts: the ring lattice of the column and the wall rings.
 //!
-//! Column (brief §A9, reproduces the paper's counts): rings at r = (k − ½) Δx, k = 1..N_r with
+//! Column (reproduces the paper's counts, 1884 particles at a = 0.55, 17 270 at 5.5): rings at r = (k − ½) Δx, k = 1..N_r with
 //! N_r = round(r_i/Δx), ring k holding round(2π (k − ½)) particles (arc spacing ≈ Δx), stacked
 //! in N_z = ceil(h_i/Δx) layers at z = (l + ½) Δx. At r_i = 4.98 cm, Δx = 5 mm: 314 particles
 //! per layer, 314 × 6 = 1884 at a = 0.55 and 314 × 55 = 17 270 at a = 5.5 (§2.1.2).
@@ -126,7 +126,7 @@ pub fn wall_count(r_0: f64, r_final: f64, height: f64, layers: usize, dx: f64) -
 
 /// Wall rings outside the column: layer k at r_w + (k + ½) Δx, rows at z = (l + ½) Δx from
 /// `layers` rows below the floor up to `height`. Radially moving particles keep their angle,
-/// so the arc spacing grows like r (brief §A9). Each ring is therefore refined in nested
+/// so the arc spacing grows like r (to 3.3 Δx at r_f for a = 5.5). Each ring is therefore refined in nested
 /// levels: n0 = ⌈2π(r_0 + offset)/Δx⌉ particles at level 0 and n0·2^L in all, with L the
 /// fewest levels that keep the spacing ≤ Δx out to `r_final`; as the wall expands the next
 /// level joins (see [`WallPoint::level_at`]), so the active spacing stays within (Δx/2, Δx]

@@ -1,4 +1,4 @@
-//! Monaghan (1992) artificial viscosity Π_ij of Eq. (4) (brief §A4).
+//! Monaghan (1992) artificial viscosity Π_ij of Eq. (4).
 
 /// Parameters α_Π, β_Π and the constant sound speed c [m/s], with h [m].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,5 @@
 //! One sweep over the neighbour list: the rates of Eqs. (3), (4) and (15) for every soil and
-//! active wall particle, with the floor's ghost images folded in (brief §A3, §A9).
+//! active wall particle, with the floor's ghost images folded in (Bui et al. 2008).
 //!
 //! Ghosts are implicit: the mirror of soil particle j in the floor, at (x_j, y_j, −z_j) with
 //! v_g = −v_j (no slip, no penetration) and the same ρ, σ, m (the paper copies the stress),
@@ -327,7 +327,7 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
         acc.phi_max = phi;
     }
     if SOIL_I {
-        // Eq. (4), index-corrected (brief §A3): Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij δ + f^n (R_i + R_j)) ∇W.
+        // Eq. (4), with ∂W/∂x^β summed over β (the printed α is a typo): Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij δ + f^n (R_i + R_j)) ∇W.
         let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + j.sig_over[k]);
         if AV {
             let pi = p.av.pi_ij(vx, r2, 0.5 * (rho_i + j.rho));

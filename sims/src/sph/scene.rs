@@ -1,6 +1,7 @@
 //! `SphScene`: the serde spec of an SPH scene file (data only; the runtime is built in
 //! [`super::SphSimulation::new`]). Every default is the paper's value (§2.1.2) or, where the
-//! paper is silent, the brief's documented choice (brief §A, §F).
+//! paper is silent, a documented choice with its
+//! evidence on the field.
 
 use super::{lattice, timestep};
 use crate::scene::common::{
@@ -139,25 +140,27 @@ pub enum InitialStress {
 pub struct NumericsSpec {
     /// Initial particle spacing Δx [m] (paper 5 mm).
     pub dx_m: f64,
-    /// Smoothing length h / Δx, in [1, 2] (not stated in the paper; brief §A2: 1.2).
+    /// Smoothing length h / Δx, in [1, 2] (not stated in the paper). Default 1.2:
+    /// W(0)/W(Δx) = 2.549 there, the artificial-stress exponent n = 2.55 (Monaghan 2000).
     pub h_over_dx: f64,
     /// Courant coefficient of Eq. (18), in (0, 1] (paper 0.2).
     pub courant: f64,
     /// Extra factor on Eq. (18)'s dt, in (0, 1]; 1 = exactly the paper's bound.
     pub time_step_factor: f64,
-    /// Monaghan artificial viscosity α_Π ≥ 0. Not stated in the paper; brief §A4 suggests
-    /// 0.1 to 0.5. Default 0.5 (Project Chrono's granular SPH default): at 0.1 the kinetic
+    /// Monaghan artificial viscosity α_Π ≥ 0. Not stated in the paper; granular SPH
+    /// codes use 0.1 to 0.5. Default 0.5 (Project Chrono's granular SPH default): at 0.1 the kinetic
     /// energy of a released column grew beyond the potential energy lost, with the no-slip
     /// ghost floor, in our runs; 0.5 dissipates.
     pub viscosity_alpha: f64,
-    /// Monaghan artificial viscosity β_Π ≥ 0 (brief §A4: 0).
+    /// Monaghan artificial viscosity β_Π ≥ 0 (Project Chrono's granular SPH default: 0).
     pub viscosity_beta: f64,
     /// δ of the density diffusion, in (0, 1] (DualSPHysics's recommended 0.1); used when
     /// `effects.density_diffusion` is on.
     pub density_diffusion_delta: f64,
-    /// Artificial stress ε ≥ 0 (brief §A7: 0.5).
+    /// Artificial stress ε ≥ 0 (Gray, Monaghan & Swift 2001). Default 0.5.
     pub artificial_stress_eps: f64,
-    /// Artificial stress exponent n > 0 (brief §A7: 2.55 = W(0)/W(Δx) at h = 1.2 Δx).
+    /// Artificial stress exponent n > 0 (Monaghan 2000: n = W(0)/W(Δx), 2.55
+    /// at h = 1.2 Δx).
     pub artificial_stress_n: f64,
     /// Initial stress state.
     pub initial_stress: InitialStress,

@@ -1,5 +1,5 @@
 //! `SphSimulation`: the soil column, its ghost floor and dynamic wall, advanced by Monaghan's
-//! predictor–corrector (brief §A8) with the time step of Eqs. (16)–(18).
+//! predictor–corrector (Monaghan 1989, as in SPHysics) with the time step of Eqs. (16)–(18).
 
 use super::drucker_prager::DruckerPrager;
 use super::floor_contact::floor_contact;
@@ -30,7 +30,7 @@ const FLOOR_CONTACT_OVER_DX: f64 = 0.4;
 
 /// A running SPH simulation of one scene.
 ///
-/// Wall particles (brief §A9) are dynamic boundary particles with imposed kinematics
+/// Wall particles are dynamic boundary particles (Crespo et al. 2007) with imposed kinematics
 /// (v = u_r e_r) that push the soil through the stress term of Eq. (4) and take part in its
 /// strain rate (a no-slip, frictional wall, as the paper says). Unlike Crespo et al.'s
 /// dynamic boundary, their density and stress are not integrated: they keep the geostatic
@@ -269,7 +269,7 @@ impl SphSimulation {
         self.cylinder.r0_m + self.u_r * self.time
     }
 
-    /// One predictor–corrector step (brief §A8): φ* = φⁿ + ½Δt F(φⁿ),
+    /// One predictor–corrector step (Monaghan 1989): φ* = φⁿ + ½Δt F(φⁿ),
     /// φⁿ⁺¹ = 2φ** − φⁿ = φⁿ + Δt F(φ*).
     fn step_once(&mut self) -> Result<(), PhysicsError> {
         self.p.copy_into(&mut self.p0);
@@ -436,7 +436,7 @@ impl SphSimulation {
         }
     }
 
-    /// Bui's corrections (brief §A6) on every soil and wall particle, when plasticity is on.
+    /// Bui et al. (2008)'s tension-cracking and stress-scaling corrections on every soil and wall particle, when plasticity is on.
     fn correct_stresses(&mut self) {
         if !self.effects.plasticity {
             return;
@@ -448,7 +448,8 @@ impl SphSimulation {
             .for_each(|s| *s = dp.return_map(s));
     }
 
-    /// ε_peq += Δt √(2/3 ε̇_p:ε̇_p) with the corrector's λ̇ (brief §A5).
+    /// ε_peq += Δt √(2/3 ε̇_p:ε̇_p) with the corrector's λ̇ (the von Mises
+    /// equivalent; the paper does not define its ε_peq).
     fn accumulate_plastic_strain(&mut self, dt: f64) {
         if let Some(e) = &mut self.opt.plastic_strain {
             let dp = self.params.dp;

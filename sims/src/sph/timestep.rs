@@ -40,7 +40,7 @@ pub fn rest_time_step(scene: &SphScene) -> f64 {
 mod tests {
     use super::*;
 
-    /// Brief §A8: at h = 1.2 Δx = 6 mm and the paper's soil, dt = 0.2 h / c = 1.657e-5 s
+    /// Eqs. (16)–(18): at h = 1.2 Δx = 6 mm and the paper's soil, dt = 0.2 h / c = 1.657e-5 s
     /// (c = 72.42 m/s from K = 5 MPa, ν = 0.3, ρ = 1540).
     #[test]
     fn paper_rest_step() {

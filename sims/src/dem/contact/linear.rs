@@ -1,14 +1,15 @@
-//! Pure formulas of the linear spring–dashpot contact (PFC "linear" model, brief §B2–B3).
+//! Pure formulas of the linear spring–dashpot contact (the PFC "linear" model,
+//! Itasca PFC manual; Cundall & Strack 1979), with the dashpot mapped from the restitution.
 
-/// Brief §B2: linear normal spring F_n = k_n δ_n [N] for overlap δ_n [m] (k_n [N/m]).
+/// Linear normal spring (PFC linear model; Cundall & Strack 1979): F_n = k_n δ_n [N] for overlap δ_n [m] (k_n [N/m]).
 #[inline]
 pub fn linear_normal_force(k_n: f64, overlap: f64) -> f64 {
     k_n * overlap
 }
 
-/// Brief §B3 (Lethe dem.rst; Tsuji et al. 1992): critical damping ratio of a linear
+/// Critical damping ratio of a linear
 /// spring–dashpot whose restitution coefficient is `e` ∈ (0, 1]:
-/// β = −ln e / √(π² + ln² e). e = 1 gives β = 0.
+/// β = −ln e / √(π² + ln² e) (Tsuji et al. 1992; Lethe DEM theory guide). e = 1 gives β = 0.
 ///
 /// Derivation: the damped oscillator m ẍ + η ẋ + k x = 0 with ζ = η / (2√(m k)) returns
 /// after half a damped period with velocity ratio e = exp(−ζπ/√(1 − ζ²)); solving for ζ.
@@ -17,13 +18,13 @@ pub fn damping_ratio_from_restitution(e: f64) -> f64 {
     -l / (std::f64::consts::PI * std::f64::consts::PI + l * l).sqrt()
 }
 
-/// Brief §B3: dashpot coefficient η = 2 β √(m_eff k_n) [N s/m].
+/// Dashpot coefficient (PFC linear model, `dp_nratio` = β) η = 2 β √(m_eff k_n) [N s/m].
 #[inline]
 pub fn dashpot_coefficient(beta: f64, m_eff: f64, k_n: f64) -> f64 {
     2.0 * beta * (m_eff * k_n).sqrt()
 }
 
-/// Duration of a linear spring–dashpot contact (issue 4):
+/// Duration of a linear spring–dashpot contact, half a damped period:
 /// t_c = π / √(k_n/m_eff − (η / 2m_eff)²) [s].
 pub fn contact_duration(k_n: f64, m_eff: f64, eta: f64) -> f64 {
     let w2 = k_n / m_eff - (eta / (2.0 * m_eff)).powi(2);
@@ -36,7 +37,7 @@ pub fn effective_mass(m_i: f64, m_j: f64) -> f64 {
     m_i * m_j / (m_i + m_j)
 }
 
-/// Brief §B2: Coulomb limit. Returns the factor (≤ 1) that scales a tangential force of
+/// Coulomb limit (PFC linear model). Returns the factor (≤ 1) that scales a tangential force of
 /// magnitude `f_t` so that it does not exceed μ F_n (F_n clamped at 0: no tensile friction).
 #[inline]
 pub fn coulomb_cap(f_t: f64, mu: f64, f_n: f64) -> f64 {
@@ -59,7 +60,7 @@ pub fn series_stiffness(k_a: f64, k_b: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// Hand values: e = 0.75 → β = 0.28768/√(9.8696 + 0.08276) = 0.091193 (brief §B3).
+    /// Hand values: e = 0.75 → β = 0.28768/√(9.8696 + 0.08276) = 0.091193.
     #[test]
     fn damping_ratio_matches_hand_value_and_limits() {
         assert!((damping_ratio_from_restitution(0.75) - 0.091193).abs() < 1e-5);

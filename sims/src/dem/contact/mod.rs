@@ -14,7 +14,7 @@ use super::vec3::{add, cross, dot, norm2, scale, sub, V3};
 /// Normal force model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NormalModel {
-    /// F_n = k_n δ (brief §B2).
+    /// F_n = k_n δ (PFC linear model).
     Linear { k_n: f64 },
 }
 
@@ -23,7 +23,7 @@ pub enum NormalModel {
 pub enum DampingModel {
     /// No dashpot: a perfectly elastic contact.
     None,
-    /// Viscous dashpots −η v, η = 2 β √(m_eff k_n) (brief §B3), β from the restitution;
+    /// Viscous dashpots −η v, η = 2 β √(m_eff k_n), β from the restitution (Tsuji et al. 1992);
     /// the tangential dashpot is `tangential_fraction` × η_n (LAMMPS examples: 0.5).
     Viscous {
         beta_n: f64,
@@ -36,7 +36,8 @@ pub enum DampingModel {
 pub enum TangentialModel {
     /// Frictionless: no tangential force, no history.
     None,
-    /// Incremental spring with per-contact history and a Coulomb limit (brief §B2, §B4).
+    /// Incremental spring with per-contact history and a Coulomb limit (PFC linear
+    /// model; the history scheme of the Lethe DEM theory guide).
     LinearHistory { k_s: f64, mu: f64 },
 }
 
@@ -140,7 +141,7 @@ impl ContactLaw {
             ..Default::default()
         };
         if let TangentialModel::LinearHistory { k_s, mu } = self.tangential {
-            // Brief §B4: rotate the stored spring into the new tangent plane, keep |F_s|.
+            // Rotate the stored spring into the new tangent plane, keep |F_s|.
             let old2 = norm2(*history);
             let mut fs = sub(*history, scale(c.n, dot(*history, c.n)));
             let new2 = norm2(fs);

@@ -68,7 +68,7 @@ impl PairLaw {
         s
     }
 
-    /// Brief §B3: (η_n, η_t) for reduced mass `m_eff`, as [`ContactLaw::evaluate`] has them.
+    /// (η_n, η_t) = (2 β √(m_eff k_n), fraction × η_n) for reduced mass `m_eff`, as [`ContactLaw::evaluate`] has them.
     #[inline(always)]
     pub fn eta_for(&self, m_eff: f64) -> (f64, f64) {
         let eta = linear::dashpot_coefficient(self.beta_n, m_eff, self.k_n);
@@ -100,7 +100,7 @@ impl PairLaw {
             ..Default::default()
         };
         if TANG {
-            // Brief §B4: rotate the stored spring into the new tangent plane, keep |F_s|.
+            // Rotate the stored spring into the new tangent plane, keep |F_s|.
             let h = *history;
             let old2 = norm2(h);
             let mut fs = sub(h, scale(n, dot(h, n)));
