@@ -78,6 +78,43 @@ fn malformed_sets_and_missing_files_are_named() {
     );
 }
 
+/// A missing bench column is an error naming the path and how to get the file, whether
+/// named by `--column` or by `$TALUS_DEM_BENCH_DATA`; never a silent switch to a poured column.
+#[test]
+fn bench_dem_with_a_missing_column_fails_naming_the_path() {
+    for o in [
+        talus(&["bench", "dem", "--column", "/nonexistent/col.data.gz"]),
+        talus_cmd(&["bench", "dem"])
+            .env("TALUS_DEM_BENCH_DATA", "/nonexistent/col.data.gz")
+            .output()
+            .unwrap(),
+    ] {
+        fails_with(&o, "/nonexistent/col.data.gz");
+        fails_with(&o, "bench/lammps/settled_a0.55.data.gz");
+        fails_with(&o, "--generated-column");
+    }
+    // The settled column is a = 0.55's: other aspect ratios must ask for a poured one.
+    fails_with(
+        &talus_cmd(&["bench", "dem", "--aspect", "2"])
+            .env_remove("TALUS_DEM_BENCH_DATA")
+            .output()
+            .unwrap(),
+        "pass --generated-column to pour a column at a = 2",
+    );
+}
+
+/// By default `talus bench dem` steps the repository's settled column (10,044 grains).
+#[test]
+fn bench_dem_finds_the_repository_column() {
+    let o = talus_cmd(&["bench", "dem", "--steps", "1", "--threads", "1", "--json"])
+        .env_remove("TALUS_DEM_BENCH_DATA")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["particles"], 10_044, "{v}");
+}
+
 #[test]
 fn bench_rejects_bad_options() {
     fails_with(
@@ -87,6 +124,10 @@ fn bench_rejects_bad_options() {
     fails_with(
         &talus(&["bench", "dem", "--steps", "0"]),
         "--steps 0: expected at least 1 step",
+    );
+    fails_with(
+        &talus(&["bench", "sph", "--column", "x.data"]),
+        "apply to `talus bench dem` only",
     );
     let o = talus(&["bench", "fem"]);
     assert_eq!(o.status.code(), Some(2), "clap's usage error");

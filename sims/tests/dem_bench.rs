@@ -1,4 +1,5 @@
-//! `talus bench dem` until the CLI is wired:
+//! The DEM bench's column (bench/lammps/) and the bits of its steps. The bench itself, as
+//! `talus bench dem` runs it:
 //!   cargo test --release -p talus-sims --test dem_bench -- --ignored --nocapture
 //! Env: DEM_BENCH_STEPS (default 20000), DEM_BENCH_THREADS (default 2), DEM_BENCH_ASPECT (0.55).
 
@@ -20,16 +21,34 @@ fn bench_dem_paper_column() {
         steps: env("DEM_BENCH_STEPS", 20_000),
         threads: env("DEM_BENCH_THREADS", 2),
     };
-    let r = talus_sims::dem::bench(&o).unwrap();
+    // The settled column at its own aspect ratio, a poured one (asked for) at the others.
+    let column = if o.aspect_ratio == 0.55 {
+        talus_sims::dem::bench::default_column(0.55).unwrap()
+    } else {
+        talus_sims::dem::bench::BenchColumn::Generated
+    };
+    let r = talus_sims::dem::bench::bench_on(&o, &column).unwrap();
     println!("{}", serde_json::to_string(&r).unwrap());
 }
 
-/// The benchmark setup itself (a few steps) must work in CI.
+/// The repository's settled column: it must be there (bench/lammps/).
+fn repo_column() -> std::path::PathBuf {
+    let p = talus_sims::dem::bench::repo_column_path();
+    assert!(
+        p.is_file(),
+        "{} is missing from the repository",
+        p.display()
+    );
+    p
+}
+
+/// The benchmark setup itself (a few steps) must work in CI, and by default it finds the
+/// repository's column (10,044 grains), not a poured one.
 #[test]
-fn bench_runs_a_few_steps() {
-    if talus_sims::dem::bench::bench_data_path().is_none() {
-        eprintln!("skipped: LAMMPS data file not found");
-        return;
+fn bench_finds_the_repository_column_and_runs_a_few_steps() {
+    if std::env::var_os(talus_sims::dem::bench::COLUMN_ENV).is_none() {
+        let found = talus_sims::dem::bench::find_column(None).unwrap();
+        assert_eq!(found, repo_column());
     }
     let r = talus_sims::dem::bench(&BenchOptions {
         aspect_ratio: 0.55,
@@ -39,6 +58,27 @@ fn bench_runs_a_few_steps() {
     .unwrap();
     assert_eq!(r.particles, 10_044);
     assert!(r.particle_steps_per_second > 0.0);
+}
+
+/// A missing column file is an error that names the path and where the file comes from,
+/// never a silent switch to a poured column; other aspect ratios must ask for one.
+#[test]
+fn a_missing_column_is_an_error_naming_the_path() {
+    use talus_sims::dem::bench::{default_column, find_column, BenchColumn, REPO_COLUMN};
+    let missing = std::path::Path::new("/nonexistent/settled.data.gz");
+    let e = find_column(Some(missing)).unwrap_err().to_string();
+    assert!(e.contains("/nonexistent/settled.data.gz"), "{e}");
+    assert!(e.contains("--column"), "{e}");
+    assert!(e.contains(REPO_COLUMN), "{e}");
+    assert!(e.contains("--generated-column"), "{e}");
+    let e = default_column(2.0).unwrap_err().to_string();
+    assert!(e.contains("--generated-column"), "{e}");
+    if std::env::var_os(talus_sims::dem::bench::COLUMN_ENV).is_none() {
+        assert_eq!(
+            default_column(0.55).unwrap(),
+            BenchColumn::File(repo_column())
+        );
+    }
 }
 
 /// The bench column (the LAMMPS peer's settled packing) under `scene`, stepped `steps` times:
@@ -113,10 +153,7 @@ fn bench_column_bits_on(
 /// passes really scatter across parts) gives the same bits on 1, 2 and 4 threads.
 #[test]
 fn bench_column_bitwise_identical_for_1_2_4_threads() {
-    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
-        eprintln!("skipped: LAMMPS data file not found");
-        return;
-    };
+    let path = repo_column();
     let run = |threads: usize| bench_column_bits_on(&path, threads, None);
     let one = run(1);
     assert!(one.iter().any(|&b| f64::from_bits(b) != 0.0 && b != one[0]));
@@ -130,10 +167,7 @@ fn bench_column_bitwise_identical_for_1_2_4_threads() {
 #[test]
 fn vectorised_pair_pass_gives_the_scalar_bits_with_and_without_rolling() {
     use talus_sims::dem::RotationalResistance;
-    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
-        eprintln!("skipped: LAMMPS data file not found");
-        return;
-    };
+    let path = repo_column();
     let mut rolling = talus_sims::dem::bench::bench_scene(0.55).unwrap();
     rolling.effects.rotational_resistance =
         RotationalResistance::RollingFriction { coefficient: 0.1 };
@@ -162,10 +196,7 @@ fn vectorised_pair_pass_gives_the_scalar_bits_with_and_without_rolling() {
 /// items in the opening pass give the bits of one part.
 #[test]
 fn bench_column_bits_do_not_depend_on_the_part_count() {
-    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
-        eprintln!("skipped: LAMMPS data file not found");
-        return;
-    };
+    let path = repo_column();
     let run = |chunks: Chunks| bench_column_bits_on(&path, 2, Some(chunks));
     let whole = run(Chunks::fixed(usize::MAX).with_parts(1));
     assert!(whole
@@ -188,10 +219,7 @@ fn bench_column_bits_do_not_depend_on_the_part_count() {
 /// (the rebuild rule at work; below the scene validator's 0.01, which `from_packing` skips).
 #[test]
 fn bench_skin_gives_the_bits_of_wider_and_tighter_skins() {
-    let Some(path) = talus_sims::dem::bench::bench_data_path() else {
-        eprintln!("skipped: LAMMPS data file not found");
-        return;
-    };
+    let path = repo_column();
     let run = |skin: Option<f64>| {
         let mut s = talus_sims::dem::bench::bench_scene(0.55).unwrap();
         if let Some(k) = skin {

@@ -1,7 +1,12 @@
 //! `talus bench sph|dem [--aspect A] [--steps N] [--threads N] [--json]`: solver throughput.
+//! `bench dem` steps the LAMMPS peer's settled column (bench/lammps/) unless
+//! `--generated-column` asks for a poured one; a missing column file is an error.
 
+use std::path::PathBuf;
+
+use talus_sims::dem::bench::BenchColumn;
 use talus_sims::scene::Method;
-use talus_sims::sim::{BenchOptions, BenchResult};
+use talus_sims::sim::BenchOptions;
 
 use super::CliResult;
 
@@ -10,9 +15,10 @@ pub struct Args {
     /// Which solver: `sph` or `dem`.
     #[arg(value_parser = parse_method)]
     pub method: Method,
-    /// Aspect ratio a = h_i / r_i of the benchmark column, in (0, 20].
-    #[arg(long = "aspect", default_value_t = 2.0)]
-    pub aspect_ratio: f64,
+    /// Aspect ratio a = h_i / r_i of the benchmark column, in (0, 20] (default: 2 for
+    /// `sph`; 0.55, the settled column's, for `dem`, which takes 0.55, 1 or 2).
+    #[arg(long = "aspect")]
+    pub aspect_ratio: Option<f64>,
     /// Time steps to time (after setup), at least 1.
     #[arg(long, default_value_t = 100)]
     pub steps: u64,
@@ -22,6 +28,14 @@ pub struct Args {
     /// Print one JSON line of the result.
     #[arg(long)]
     pub json: bool,
+    /// `dem`: the LAMMPS data file of the column to step (default: the repository's
+    /// bench/lammps/settled_a0.55.data.gz, or $TALUS_DEM_BENCH_DATA).
+    #[arg(long, value_name = "PATH", conflicts_with = "generated_column")]
+    pub column: Option<PathBuf>,
+    /// `dem`: pour a column by pluviation instead of reading the settled one (another
+    /// packing: its rate does not compare with the LAMMPS peer's).
+    #[arg(long)]
+    pub generated_column: bool,
 }
 
 fn parse_method(s: &str) -> Result<Method, String> {
@@ -33,12 +47,15 @@ fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 pub fn main(args: Args) -> CliResult {
-    if !(args.aspect_ratio > 0.0 && args.aspect_ratio <= 20.0) {
-        return Err(format!(
-            "--aspect {}: expected a number in (0, 20]",
-            args.aspect_ratio
-        )
-        .into());
+    let aspect_ratio = args.aspect_ratio.unwrap_or(match args.method {
+        Method::Sph => 2.0,
+        Method::Dem => 0.55,
+    });
+    if !(aspect_ratio > 0.0 && aspect_ratio <= 20.0) {
+        return Err(format!("--aspect {aspect_ratio}: expected a number in (0, 20]").into());
+    }
+    if args.method == Method::Sph && (args.column.is_some() || args.generated_column) {
+        return Err("--column and --generated-column apply to `talus bench dem` only".into());
     }
     if args.steps == 0 {
         return Err("--steps 0: expected at least 1 step".into());
@@ -49,11 +66,23 @@ pub fn main(args: Args) -> CliResult {
         args.threads
     };
     let opts = BenchOptions {
-        aspect_ratio: args.aspect_ratio,
+        aspect_ratio,
         steps: args.steps,
         threads,
     };
-    let result = dispatch(args.method, &opts)?;
+    let result = match args.method {
+        Method::Sph => talus_sims::sph::bench(&opts)?,
+        Method::Dem => {
+            let column = match (&args.column, args.generated_column) {
+                (_, true) => BenchColumn::Generated,
+                (Some(p), false) => {
+                    BenchColumn::File(talus_sims::dem::bench::find_column(Some(p))?)
+                }
+                (None, false) => talus_sims::dem::bench::default_column(aspect_ratio)?,
+            };
+            talus_sims::dem::bench::bench_on(&opts, &column)?
+        }
+    };
     if args.json {
         println!("{}", serde_json::to_string(&result)?);
     } else {
@@ -68,15 +97,4 @@ pub fn main(args: Args) -> CliResult {
         );
     }
     Ok(())
-}
-
-/// The one place that knows the solvers: one line per method.
-fn dispatch(
-    method: Method,
-    opts: &BenchOptions,
-) -> Result<BenchResult, Box<dyn std::error::Error>> {
-    match method {
-        Method::Sph => Ok(talus_sims::sph::bench(opts)?),
-        Method::Dem => Ok(talus_sims::dem::bench(opts)?),
-    }
 }

@@ -70,7 +70,7 @@ pub fn measured() -> Throughput {
     };
     let c = Throughput {
         sph: rate(Method::Sph, 40),
-        dem: talus_sims::dem::bench::bench_data_path().and_then(|_| rate(Method::Dem, 200)),
+        dem: rate(Method::Dem, 200),
         build,
         cpu,
         threads,

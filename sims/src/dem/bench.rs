@@ -3,29 +3,80 @@
 //! e = 0.75; frictional damped floor; frictionless undamped cylinder expanding at
 //! I = 1e-3; dt = t_c/25; no rotational resistance), 1000 untimed steps, then
 //! `steps` timed steps on `threads` threads. Skin 0.05 d (LAMMPS `in.bench` default: 0.2 d):
-//! on this settled column the list is built once in 6000 steps at 0.05, 0.1 or 0.2 d (twice at
-//! 0.02 d), and 0.05 d lists 3.15 pairs per grain instead of 3.56 at 0.1 d and 4.25 at 0.2 d
-//! (2.17 touch), with the same bits (the rebuild rule misses no contact); compare LAMMPS
-//! with `-var skinfac 0.05`.
+//! on this settled column a thinner skin lists fewer pairs for the same rare rebuilds, with
+//! the same bits (the rebuild rule misses no contact); compare LAMMPS with
+//! `-var skinfac 0.05` (docs/performance.md).
+//!
+//! The column is the LAMMPS peer's settled packing, `bench/lammps/settled_a0.55.data.gz` in
+//! the repository; a missing file is an error, never a silent switch to another column.
+//! [`BenchColumn::Generated`] pours one by pluviation instead, when asked for.
 
 use super::lammps;
 use super::packing::Packing;
 use super::scene::{DemScene, RotationalResistance};
 use super::simulation::DemSimulation;
 use crate::sim::{BenchOptions, BenchResult, SetupError, SetupOptions, Simulation};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// Where the LAMMPS settled column is: `$TALUS_DEM_BENCH_DATA`, else
-/// `../shared/bench/lammps/settled_a0.55.data.gz` relative to the repository (or the cwd).
-pub fn bench_data_path() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("TALUS_DEM_BENCH_DATA") {
-        return Some(PathBuf::from(p));
+/// The settled column's place in the repository, relative to its root.
+pub const REPO_COLUMN: &str = "bench/lammps/settled_a0.55.data.gz";
+
+/// The environment variable that names another column file.
+pub const COLUMN_ENV: &str = "TALUS_DEM_BENCH_DATA";
+
+/// The aspect ratio of the settled column.
+const COLUMN_ASPECT: f64 = 0.55;
+
+/// Which column the DEM bench steps.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BenchColumn {
+    /// A LAMMPS data file (`write_data`, `Atoms # sphere`), plain or gzipped.
+    File(PathBuf),
+    /// A column poured by pluviation with the bench scene: another packing than the peer's,
+    /// so its rate does not compare with LAMMPS's.
+    Generated,
+}
+
+/// The repository's settled column, found from the source tree this build came from.
+pub fn repo_column_path() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap_or(Path::new("."));
+    root.join(REPO_COLUMN)
+}
+
+/// The column file to read: `explicit` (`--column`), else `$TALUS_DEM_BENCH_DATA`, else the
+/// repository's. An error naming the path, where it was named and how to get the file when
+/// it does not exist.
+pub fn find_column(explicit: Option<&Path>) -> Result<PathBuf, SetupError> {
+    let (path, from) = match (explicit, std::env::var_os(COLUMN_ENV)) {
+        (Some(p), _) => (p.to_path_buf(), "--column".to_string()),
+        (None, Some(p)) => (PathBuf::from(p), format!("${COLUMN_ENV}")),
+        (None, None) => (repo_column_path(), "the repository's".to_string()),
+    };
+    if path.is_file() {
+        return Ok(path);
     }
-    let rel = "../shared/bench/lammps/settled_a0.55.data.gz";
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(rel);
-    [repo, PathBuf::from(rel)].into_iter().find(|p| p.exists())
+    Err(SetupError(format!(
+        "bench dem: the settled column {} ({from}) does not exist. talus ships it as \
+         {REPO_COLUMN} in its repository: build talus from a full checkout, or point \
+         --column PATH (or ${COLUMN_ENV}) at a copy, or pass --generated-column to pour a \
+         column instead (another packing: its rate does not compare with LAMMPS's)",
+        path.display()
+    )))
+}
+
+/// The column the bench steps unless told otherwise: the settled file at a = 0.55 (an error
+/// when it is missing), and an error at other aspect ratios, which have no settled file.
+pub fn default_column(aspect_ratio: f64) -> Result<BenchColumn, SetupError> {
+    if (aspect_ratio - COLUMN_ASPECT).abs() > 1e-9 {
+        return Err(SetupError(format!(
+            "bench dem --aspect {aspect_ratio}: the settled column is the a = {COLUMN_ASPECT} \
+             one; pass --generated-column to pour a column at a = {aspect_ratio}, or \
+             --column PATH for a LAMMPS data file of it"
+        )));
+    }
+    Ok(BenchColumn::File(find_column(None)?))
 }
 
 /// The benchmark scene at aspect ratio `a` (Table 1 stiffness for 0.55, 1, 2).
@@ -60,17 +111,22 @@ pub fn bench_scene(a: f64) -> Result<DemScene, SetupError> {
     Ok(s)
 }
 
-/// Run the benchmark.
+/// Run the benchmark on [`default_column`].
 pub fn bench(o: &BenchOptions) -> Result<BenchResult, SetupError> {
+    bench_on(o, &default_column(o.aspect_ratio)?)
+}
+
+/// Run the benchmark on `column`.
+pub fn bench_on(o: &BenchOptions, column: &BenchColumn) -> Result<BenchResult, SetupError> {
     let s = bench_scene(o.aspect_ratio)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(o.threads.max(1))
         .build()
         .map_err(|e| SetupError(format!("thread pool: {e}")))?;
     pool.install(|| {
-        let mut sim = match bench_data_path().filter(|_| (o.aspect_ratio - 0.55).abs() < 1e-9) {
-            Some(p) => {
-                let g = lammps::read_data(&p)?;
+        let mut sim = match column {
+            BenchColumn::File(p) => {
+                let g = lammps::read_data(p)?;
                 let packing = Packing {
                     pos: g.pos,
                     radius: g.radius,
@@ -79,7 +135,7 @@ pub fn bench(o: &BenchOptions) -> Result<BenchResult, SetupError> {
                 };
                 DemSimulation::from_packing(&s, packing)?
             }
-            None => DemSimulation::new(&s, &SetupOptions::default())?,
+            BenchColumn::Generated => DemSimulation::new(&s, &SetupOptions::default())?,
         };
         let fail = |e: crate::sim::PhysicsError| SetupError(format!("bench: {e}"));
         for _ in 0..1000 {
