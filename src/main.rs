@@ -28,6 +28,8 @@ enum Command {
     Report(cli::report::Args),
     /// Theory, the preset sweep and the report in one command.
     Reproduce(cli::reproduce::Args),
+    /// Describe scene files: `--reference` prints every key (docs/scenes.md).
+    Scene(cli::scene::Args),
     /// Measure solver throughput (particle-steps per second).
     Bench(cli::bench::Args),
     /// Accuracy against cost: sweep the numerical knobs of a scene and time each point.
@@ -51,6 +53,7 @@ fn main() {
         Command::Check(a) => cli::check::main(a),
         Command::Report(a) => cli::report::main(a),
         Command::Reproduce(a) => cli::reproduce::main(a),
+        Command::Scene(a) => cli::scene::main(a),
         Command::Bench(a) => cli::bench::main(a),
         Command::Study(a) => cli::study::main(a),
         Command::Calibrate(a) => cli::calibrate::main(a),

@@ -9,6 +9,7 @@ pub mod import;
 pub mod report;
 pub mod reproduce;
 pub mod run;
+pub mod scene;
 pub mod spawn;
 pub mod study;
 pub mod theory;

@@ -9,6 +9,7 @@ pub mod common;
 pub mod limits;
 pub mod loader;
 pub mod locate;
+pub mod reference;
 
 pub use common::{
     validate_common, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader,
