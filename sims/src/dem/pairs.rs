@@ -206,26 +206,6 @@ impl PairList {
         self.pair_i.is_empty()
     }
 
-    /// Largest squared displacement since the last build (infinite if a position is NaN).
-    pub fn max_displacement2(&self, pos: &[V3]) -> f64 {
-        use rayon::prelude::*;
-        if pos.len() != self.x_ref.len() {
-            return f64::INFINITY;
-        }
-        pos.par_iter()
-            .zip(&self.x_ref)
-            .map(|(p, q)| {
-                let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
-                // NaN must not hide behind max(): report it as infinite.
-                if d2.is_nan() {
-                    f64::INFINITY
-                } else {
-                    d2
-                }
-            })
-            .reduce(|| 0.0, f64::max)
-    }
-
     /// A rebuild is due when the grain count changed or a grain moved more than skin/2.
     pub fn needs_rebuild(&self, n: usize, max_d2: f64) -> bool {
         self.x_ref.len() != n || max_d2 > 0.25 * self.skin * self.skin

@@ -86,10 +86,6 @@ impl RunDir {
         &self.root
     }
 
-    pub fn frame_count(&self) -> usize {
-        self.frames.len()
-    }
-
     fn write(&self, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
         let path = self.root.join(name);
         write_atomic(&path, bytes).map_err(|source| OutputError { path, source })

@@ -35,16 +35,3 @@ pub fn j2(a: &Sym) -> f64 {
 pub fn to_mat(a: &Sym) -> [[f64; 3]; 3] {
     [[a[0], a[3], a[5]], [a[3], a[1], a[4]], [a[5], a[4], a[2]]]
 }
-
-/// Symmetric part of a 3×3 matrix, stored.
-#[inline]
-pub fn sym_of(m: &[[f64; 3]; 3]) -> Sym {
-    [
-        m[0][0],
-        m[1][1],
-        m[2][2],
-        0.5 * (m[0][1] + m[1][0]),
-        0.5 * (m[1][2] + m[2][1]),
-        0.5 * (m[2][0] + m[0][2]),
-    ]
-}
