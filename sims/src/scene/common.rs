@@ -168,7 +168,7 @@ pub struct OutputSpec {
     pub frames: u32,
     /// Rows of history.csv over the run (probe cadence).
     pub history_rows: u32,
-    /// Wall-clock seconds between two checkpoints (`talus run --resume`), in [0, 1e6];
+    /// Wall-clock seconds between two checkpoints (`talus run --resume`), in [0, 1e7];
     /// 0 = none during the run (the one at the stop is still written). Default 600.
     /// Left out of scene.toml when default, so it does not change packing-cache keys.
     #[serde(skip_serializing_if = "is_default_checkpoint_interval")]
