@@ -57,6 +57,7 @@ fn unserialised_default(key: &str) -> Option<String> {
         "stop.creep_fraction" => Some(toml_number(DEFAULT_CREEP_FRACTION)),
         "output.checkpoint_interval_s" => Some(toml_number(DEFAULT_CHECKPOINT_INTERVAL_S)),
         "output.vtu_format" => Some("\"binary\"".into()),
+        "numerics.wall_stress" => Some("\"geostatic\"".into()),
         _ => None,
     }
 }
