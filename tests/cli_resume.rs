@@ -302,7 +302,7 @@ fn sigterm_during_a_dem_pour_saves_it_and_resume_continues_it() {
     };
     assert!(pour_ckpt(), "no pour checkpoint in {}", out.display());
     // The resume reads the pour back before it steps; stop it again once it is pouring.
-    let mut child = talus()
+    let child = talus()
         .args(["run", "--resume"])
         .arg(&out)
         .args(["--threads", "1"])
