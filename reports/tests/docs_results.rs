@@ -44,15 +44,24 @@ fn committed_results_tables_match_the_measured_runs() {
 fn runs_that_are_not_complete_are_marked_in_the_tables() {
     let rows = markdown::collect(&measured_dirs()).expect("docs/measured reads");
     let full = markdown::render(&rows, false);
+    // A name may appear in two tables (docs/measured/per-step-factor/ keeps runs of the same
+    // presets): every run that is not complete needs a marked row of its own.
     for r in &rows {
         if !matches!(r.state, markdown::State::Complete(_)) {
-            let line = full
+            let prefix = format!("| {} |", r.name);
+            let unfinished = rows
+                .iter()
+                .filter(|o| o.name == r.name && !matches!(o.state, markdown::State::Complete(_)))
+                .count();
+            let marked = full
                 .lines()
-                .find(|l| l.starts_with(&format!("| {} |", r.name)))
-                .unwrap_or_else(|| panic!("{} has no row", r.name));
+                .filter(|l| l.starts_with(&prefix))
+                .filter(|l| l.contains("**not complete**") || l.contains("**no result yet**"))
+                .count();
             assert!(
-                line.contains("**not complete**") || line.contains("**no result yet**"),
-                "{line}"
+                marked >= unfinished,
+                "{}: {unfinished} unfinished runs, {marked} marked rows",
+                r.name
             );
         }
     }
