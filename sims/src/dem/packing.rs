@@ -1,7 +1,7 @@
 //! Column generation by pluviation (paper §2.2.3) and the on-disk packing cache.
 //!
-//! Protocol (the paper says only "free fall until equilibrium", so these are defaults): N_ins = overfill × N grains, N from the
-//! target porosity, are placed on a jittered square lattice of spacing 1.1 d_max inside the
+//! Protocol (the paper says only "free fall until equilibrium", so these are defaults):
+//! N_ins = overfill × N grains, N from the target porosity, are placed on a jittered square lattice of spacing 1.1 d_max inside the
 //! fixed cylinder of radius r_i, stacked upwards from the floor, and rain down under
 //! gravity with the scene's contact law (deposition friction may differ). The packing is
 //! settled once every grain had time to fall from the top of the lattice and the kinetic
