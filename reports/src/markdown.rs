@@ -142,7 +142,7 @@ fn file_name(dir: &Path) -> String {
 /// One run directory's row.
 fn row(dir: &Path, group: Option<String>) -> Result<Row, ReportError> {
     let scene = read_scene(dir);
-    let status = read_status(dir)?;
+    let status = summary::read_status(dir)?;
     let complete = status.as_ref().is_none_or(|s| s.status == "complete");
     let state = if complete && dir.join("summary.json").is_file() {
         match summary::read_summary(dir) {
@@ -185,27 +185,6 @@ fn row(dir: &Path, group: Option<String>) -> Result<Row, ReportError> {
         build: build(dir, version.as_deref())?,
         state,
     })
-}
-
-/// status.json's fields that a table shows.
-#[derive(Debug, serde::Deserialize)]
-struct StatusFields {
-    status: String,
-    #[serde(default)]
-    step: Option<u64>,
-    #[serde(default)]
-    t_s: Option<f64>,
-}
-
-fn read_status(dir: &Path) -> Result<Option<StatusFields>, ReportError> {
-    let path = dir.join("status.json");
-    if !path.is_file() {
-        return Ok(None);
-    }
-    let text = read_text(&path)?;
-    serde_json::from_str(&text)
-        .map(Some)
-        .map_err(|e| ReportError::corrupt(&path, format!("not a status object: {e}")))
 }
 
 #[derive(Debug, Default)]

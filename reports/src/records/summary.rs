@@ -30,8 +30,26 @@ pub struct Status {
     pub status: String,
     #[serde(default)]
     pub reason: String,
+    /// The step and simulated time [s] of the last checkpoint (of the stop, when complete).
     #[serde(default)]
-    pub step: u64,
+    pub step: Option<u64>,
+    #[serde(default)]
+    pub t_s: Option<f64>,
+}
+
+/// Read `DIR/status.json`; `None` when the directory has none.
+pub fn read_status(dir: &Path) -> Result<Option<Status>, ReportError> {
+    let path = dir.join("status.json");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    parse_status(&path).map(Some)
+}
+
+fn parse_status(path: &Path) -> Result<Status, ReportError> {
+    let text = read_text(path)?;
+    serde_json::from_str(&text)
+        .map_err(|e| ReportError::corrupt(path, format!("not a status object: {e}")))
 }
 
 /// `summary.json`: every key of the contract (SI units, ratios over r_i).
@@ -73,10 +91,7 @@ pub struct Summary {
 
 /// Read `status.json` and refuse anything but "complete".
 pub fn check_status(dir: &Path) -> Result<(), ReportError> {
-    let path = dir.join("status.json");
-    let text = read_text(&path)?;
-    let status: Status = serde_json::from_str(&text)
-        .map_err(|e| ReportError::corrupt(&path, format!("not a status object: {e}")))?;
+    let status = parse_status(&dir.join("status.json"))?;
     if status.status != "complete" {
         return Err(ReportError::NotComplete {
             dir: dir.to_path_buf(),

@@ -210,14 +210,19 @@ fn sampled_void_fraction(pos: &[V3], radius: &[f64], rs: f64, z0: f64, z1: f64) 
 pub struct PourCheckpoint {
     pub path: PathBuf,
     pub interval_s: f64,
+    /// The packing's hash ([`cache_key`]), the checkpoint's scene hash: a pour checkpoint
+    /// is read only by a pour of the same packing.
+    pub hash: u64,
 }
 
 impl PourCheckpoint {
     /// The pour checkpoint of `s` in `run_dir`, at the scene's `output.checkpoint_interval_s`.
     pub fn in_run_dir(s: &DemScene, run_dir: &Path) -> Self {
+        let hash = cache_hash(s);
         Self {
-            path: run_dir.join(format!("dem-pour-{}.ckpt", cache_key(s))),
+            path: run_dir.join(format!("dem-pour-{hash:016x}.ckpt")),
             interval_s: s.output.checkpoint_interval_s,
+            hash,
         }
     }
 }
@@ -243,7 +248,6 @@ pub fn pluviate_resumable(
     on_check: &mut dyn FnMut(&PourStatus),
     ckpt: Option<&PourCheckpoint>,
 ) -> Result<Packing, SetupError> {
-    let hash = u64::from_str_radix(&cache_key(s), 16).unwrap_or(0);
     let pour = s.pour_scene();
     let s: &DemScene = &pour;
     let m = &s.material;
@@ -303,7 +307,7 @@ pub fn pluviate_resumable(
         false,
     );
     if let Some(c) = ckpt {
-        resume_pour(&mut sol, c, hash);
+        resume_pour(&mut sol, c);
     }
     // Every grain has had time to fall from the top and to bounce a few times.
     let t_fall = 1.5 * (2.0 * z_top / G).sqrt();
@@ -341,7 +345,7 @@ pub fn pluviate_resumable(
         if interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
             let saved = match ckpt {
                 Some(c) => {
-                    save_pour(&sol, c, hash)?;
+                    save_pour(&sol, c)?;
                     format!("its state is saved in {}", c.path.display())
                 }
                 None => "the pour was not saved".into(),
@@ -354,7 +358,7 @@ pub fn pluviate_resumable(
         if let Some(c) =
             ckpt.filter(|c| c.interval_s > 0.0 && last_save.elapsed().as_secs_f64() >= c.interval_s)
         {
-            save_pour(&sol, c, hash)?;
+            save_pour(&sol, c)?;
             last_save = std::time::Instant::now();
         }
     }
@@ -391,11 +395,11 @@ pub fn pluviate_resumable(
 
 /// Write the pour's state to `c.path` atomically (the checkpoints' format, keyed by the
 /// packing's hash).
-fn save_pour(sol: &Solver, c: &PourCheckpoint, hash: u64) -> Result<(), SetupError> {
+fn save_pour(sol: &Solver, c: &PourCheckpoint) -> Result<(), SetupError> {
     let mut w = CheckpointWriter::new();
     w.section("pour");
     solver_state::save(sol, &mut w);
-    let bytes = w.finish(hash, sol.step);
+    let bytes = w.finish(c.hash, sol.step);
     crate::output::write_atomic(&c.path, &bytes).map_err(|e| {
         SetupError(format!(
             "cannot write the pour checkpoint {}: {e}",
@@ -407,11 +411,11 @@ fn save_pour(sol: &Solver, c: &PourCheckpoint, hash: u64) -> Result<(), SetupErr
 /// Continue from the pour checkpoint at `c.path`, if there is one. One that cannot be used
 /// (corrupt, or not this pour's) is reported, renamed `*.ckpt.corrupt`, and the pour starts
 /// from the beginning: nothing but time is lost.
-fn resume_pour(sol: &mut Solver, c: &PourCheckpoint, hash: u64) {
+fn resume_pour(sol: &mut Solver, c: &PourCheckpoint) {
     let Ok(bytes) = std::fs::read(&c.path) else {
         return;
     };
-    let loaded = CheckpointReader::open(&bytes, hash).and_then(|mut r| {
+    let loaded = CheckpointReader::open(&bytes, c.hash).and_then(|mut r| {
         r.section("pour")?;
         solver_state::load(sol, &mut r)
     });
@@ -446,6 +450,11 @@ const MAGIC: &[u8; 8] = b"TALUSDEM";
 /// parts: wall motion, stop, output, energy and layer tags, name; nor the pair list's skin,
 /// which never changes the bits: `sims/tests/dem_bench.rs`, the skin test).
 pub fn cache_key(s: &DemScene) -> String {
+    format!("{:016x}", cache_hash(s))
+}
+
+/// [`cache_key`] as a number.
+fn cache_hash(s: &DemScene) -> u64 {
     let mut k = s.pour_scene().into_owned();
     // A fixed value (an earlier default), so that no key moves with the default.
     k.numerics.skin_fraction = 0.2;
@@ -464,7 +473,7 @@ pub fn cache_key(s: &DemScene) -> String {
             "\"model\":\"angular_velocity_factor_per_step\"",
             "\"model\":\"angular_velocity_factor\"",
         );
-    format!("{:016x}", fnv1a64(json.as_bytes()))
+    fnv1a64(json.as_bytes())
 }
 
 /// Where settled packings are cached, unless `given`: `$TALUS_CACHE`, else

@@ -318,11 +318,7 @@ where
                 .into_iter()
                 .flatten()
                 .flatten()
-                .any(|e| {
-                    let n = e.file_name();
-                    let n = n.to_string_lossy();
-                    n.starts_with("dem-pour-") && n.ends_with(".ckpt")
-                });
+                .any(|e| is_pour_checkpoint(&e.file_name().to_string_lossy()));
             if pouring {
                 eprintln!(
                     "{} stopped during its pour: starting it again from its scene.toml, with the pour's checkpoint",
@@ -386,7 +382,12 @@ fn status_scene_name(dir: &Path) -> Option<String> {
 fn kept_for_restart(name: &str) -> bool {
     name == "scene.toml"
         || (name.starts_with("dem-packing-") && name.ends_with(".bin"))
-        || (name.starts_with("dem-pour-") && name.ends_with(".ckpt"))
+        || is_pour_checkpoint(name)
+}
+
+/// `dem-pour-KEY.ckpt`: the state of a DEM pour not yet settled (`dem::packing`).
+fn is_pour_checkpoint(name: &str) -> bool {
+    name.starts_with("dem-pour-") && name.ends_with(".ckpt")
 }
 
 /// `path` as a shell word: unchanged when it holds only characters no shell treats
