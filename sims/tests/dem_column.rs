@@ -44,9 +44,14 @@ fn energy_is_conserved_without_dissipation() {
     assert!(e2 / e1 > 2.5 && e2 / e1 < 6.0, "order: {e1:e} {e2:e}");
 }
 
-fn collapse_positions(threads: usize) -> Vec<[f64; 3]> {
+fn collapse_positions(threads: usize, extra: &str) -> Vec<[f64; 3]> {
     let d = 1e-3;
-    let s = scene(d, 5e-3, 1.0, "[wall]\nmidi_number = 0.05\n");
+    let s = scene(
+        d,
+        5e-3,
+        1.0,
+        &format!("[wall]\nmidi_number = 0.05\n{extra}"),
+    );
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -61,15 +66,21 @@ fn collapse_positions(threads: usize) -> Vec<[f64; 3]> {
         })
 }
 
-/// Same input, same bits on 1 and 2 threads.
+/// Same input, same bits on 1 and 2 threads, with and without the local damping (which
+/// changes the collapse).
 #[test]
 fn bitwise_identical_for_one_and_two_threads() {
-    let a = collapse_positions(1);
-    let b = collapse_positions(2);
-    assert!(a
-        .iter()
-        .zip(&b)
-        .all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits())));
+    let same = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+        a.iter()
+            .zip(b)
+            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()))
+    };
+    let a = collapse_positions(1, "");
+    assert!(same(&a, &collapse_positions(2, "")));
+    let damped = "[effects]\nlocal_damping = 0.5\n";
+    let c = collapse_positions(1, damped);
+    assert!(same(&c, &collapse_positions(2, damped)));
+    assert!(!same(&a, &c), "the damping changed nothing");
 }
 
 /// The collapse column after `steps` steps, every bit of x, v and ω; `reopen(k)`: before

@@ -327,3 +327,100 @@ fn effects_off_are_not_built_and_layer_tags_follow_the_layers() {
         assert_eq!(lv[k], (rho / 1e-3).floor() as i32);
     }
 }
+
+/// Cundall's local damping (`effects.local_damping = α`) takes α|F| from a free grain's
+/// gravity against its velocity: falling, it accelerates at (1 − α) g; thrown up, it
+/// decelerates at (1 + α) g. The force is constant, so velocity Verlet is exact, but for
+/// the first half kick: the initial force was evaluated with the grain at rest (sign 0,
+/// undamped), which shifts v by δ = ½Δt (−g − a) from then on.
+#[test]
+fn local_damping_scales_a_free_grains_acceleration_by_one_minus_or_plus_alpha() {
+    let (d, alpha, g) = (1e-3, 0.4, 9.81);
+    let s = scene(
+        d,
+        0.05,
+        1.0,
+        &format!("[effects]\nlocal_damping = {alpha}\n"),
+    );
+    for (v0, accel) in [(-0.1, -(1.0 - alpha) * g), (1.0, -(1.0 + alpha) * g)] {
+        let z0 = 0.04;
+        let mut sim = sim(&s, vec![[0.0, 0.0, z0]], d);
+        sim.velocities_mut()[0] = [0.0, 0.0, v0];
+        for _ in 0..20_000 {
+            sim.step().unwrap();
+        }
+        let (t, dt) = (sim.progress().time_s, sim.progress().dt_s);
+        let v = sim.view();
+        let (z, vz) = (v.position[0][2], v.velocity[0][2]);
+        assert!(vz * v0 > 0.0, "still moving the same way");
+        let delta = 0.5 * dt * (-g - accel);
+        let v_exp = v0 + accel * t + delta;
+        let z_exp = z0 + (v0 + delta) * t + 0.5 * accel * t * t;
+        assert!(
+            (vz - v_exp).abs() < 1e-10,
+            "v0 = {v0}: v = {vz}, expected {v_exp}"
+        );
+        assert!(
+            (z - z_exp).abs() < 1e-10,
+            "v0 = {v0}: z = {z}, expected {z_exp}"
+        );
+        // Without the damping it would be 0.4 g t off.
+        assert!((vz - (v0 - g * t)).abs() > 1e-3);
+    }
+}
+
+/// A grain thrown at the floor without gravity and without dashpots: on the linear spring
+/// the damping adds α k δ while the contact closes and takes it away while it opens, so it
+/// rebounds with e = √((1 − α)/(1 + α)): 0.75 at α = 0.28.
+#[test]
+fn local_damping_rebounds_an_impact_with_its_restitution() {
+    let d = 0.32e-3;
+    for alpha in [0.28f64, 0.7] {
+        let s = scene(
+            d,
+            0.01,
+            1.0,
+            &format!(
+                "[effects]\ndamping = false\nlocal_damping = {alpha}\n[numerics]\ndt_factor = 0.01\n"
+            ),
+        );
+        let mut sim = sim(&s, vec![[0.0, 0.0, 0.5 * d + 1e-6]], d);
+        sim.set_gravity([0.0; 3]);
+        let v_in = -0.2;
+        sim.velocities_mut()[0] = [0.0, 0.0, v_in];
+        let mut left = false;
+        for _ in 0..200_000 {
+            sim.step().unwrap();
+            let v = sim.view();
+            if v.position[0][2] > 0.5 * d + 2e-6 {
+                left = true;
+                break;
+            }
+        }
+        assert!(left, "α = {alpha}: the grain never left the floor");
+        let e = sim.view().velocity[0][2] / -v_in;
+        let expect = ((1.0 - alpha) / (1.0 + alpha)).sqrt();
+        assert!(
+            (e / expect - 1.0).abs() < 0.01,
+            "α = {alpha}: e = {e}, expected {expect}"
+        );
+    }
+}
+
+/// The torque is damped too: a sphere rolling without slip down a slope θ (free rotation)
+/// has both its net force and its net torque scaled by 1 − α, so it accelerates at
+/// (5/7)(1 − α) g sin θ. Damping the force alone would give (1 − α) g sin θ/(1 + (2/5)(1 − α)),
+/// 17 % more at α = 0.5.
+#[test]
+fn local_damping_of_force_and_torque_slows_a_rolling_sphere_by_one_minus_alpha() {
+    let (th, alpha) = (10f64, 0.5);
+    let rr = format!("{{ model = \"off\" }}\nlocal_damping = {alpha}");
+    let (_, v1, t1, _) = incline_with(th, &rr, 0.02, 0.01);
+    let (_, v2, t2, _) = incline_with(th, &rr, 0.02, 0.02);
+    let a = (v2 - v1) / (t2 - t1);
+    let expect = 5.0 / 7.0 * (1.0 - alpha) * 9.81 * th.to_radians().sin();
+    assert!(
+        (a / expect - 1.0).abs() < 0.01,
+        "a = {a}, expected {expect}"
+    );
+}

@@ -148,6 +148,14 @@ rule!(
     "0",
     "a number in (0, 20]"
 );
+// 0 ≤ α < 1: α = 1 would cancel every force that accelerates a grain.
+rule!(
+    dem_local_damping_below_one,
+    "quick-dem-a0.55.toml",
+    "effects.local_damping=1",
+    "1",
+    "a coefficient in [0, 0.99]"
+);
 rule!(
     dem_aspect_positive,
     "quick-dem-a0.55.toml",

@@ -336,6 +336,22 @@ pub struct Kick {
     pub half_dt: f64,
     /// Rotational resistance ω ← f ω (§2.2.2), `None` when off.
     pub omega_factor: Option<f64>,
+    /// Local damping α ([`local_damping`]) of the summed force and torque, `None` when off.
+    pub local_damping: Option<f64>,
+}
+
+/// Local (non-viscous) damping of one grain's unbalanced force or torque (Cundall 1987, as
+/// PFC applies it per degree of freedom; LAMMPS `fix damping/cundall`):
+/// F_k − α |F_k| sign(v_k), with sign(0) = 0. It removes energy in proportion to the force,
+/// not the speed, so it brakes an accelerating grain and leaves one in equilibrium alone.
+#[inline(always)]
+pub fn local_damping(f: V3, v: V3, alpha: f64) -> V3 {
+    let sign = |x: f64| (x > 0.0) as u8 as f64 - (x < 0.0) as u8 as f64;
+    [
+        f[0] - alpha * f[0].abs() * sign(v[0]),
+        f[1] - alpha * f[1].abs() * sign(v[1]),
+        f[2] - alpha * f[2].abs() * sign(v[2]),
+    ]
 }
 
 /// Everything the gather reads besides the grains.
@@ -377,7 +393,7 @@ impl Opened {
 
 /// Gather (the second pass), part by part: the buffered cross results of the part's
 /// grains added to the forces and torques the pair pass left, then floor and cylinder,
-/// then (`KICK`) the closing half kick and, into `next` (sized by [`Opened::fit`]), the
+/// then the local damping (when on), then (`KICK`) the closing half kick and, into `next` (sized by [`Opened::fit`]), the
 /// next step's opening half kick and drift ([`open_chunk`]). Returns the wall statistics
 /// and (`KICK`) the next step's largest squared displacement since the pair list was built
 /// (else 0). `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty
@@ -462,7 +478,11 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                     t[il] = add(t[il], tp);
                 }
             }
-            let s = gather_chunk::<ROT, HIST, KICK>(inp, cols, f, v, t, w, wh);
+            // Dispatched per part: no per-grain test of an effect that is off.
+            let s = match inp.kick.local_damping {
+                None => gather_chunk::<ROT, HIST, KICK, false>(inp, cols, f, v, t, w, wh),
+                Some(_) => gather_chunk::<ROT, HIST, KICK, true>(inp, cols, f, v, t, w, wh),
+            };
             if let Some(fac) = omega_factor {
                 for wk in w.iter_mut().flatten() {
                     *wk *= fac;
@@ -502,10 +522,13 @@ struct ChunkCols<'a> {
     inv_i: &'a [f64],
 }
 
-/// Walls and kick for one part's grains: `f`, `v` (and `t`, `w` when `ROT`, `wh` when
-/// `HIST`) are that part's columns, `f` and `t` holding the grains' pair sums.
+/// Walls, local damping (`DAMP`) and kick for one part's grains: `f`, `v` (and `t`, `w` when
+/// `ROT`, `wh` when `HIST`) are that part's columns, `f` and `t` holding the grains' pair
+/// sums. The damping reads the velocities the forces were evaluated at (the half step, as
+/// LAMMPS's `post_force` does), and the damped force is the one kept for the next step's
+/// opening half kick.
 #[allow(clippy::too_many_arguments)]
-fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool>(
+fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP: bool>(
     inp: &GatherInput<'_>,
     c: ChunkCols<'_>,
     f: &mut [V3],
@@ -524,6 +547,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool>(
     let r_w = inp.wall.radius_at(inp.t);
     let u_r = inp.wall.radial_speed();
     let present = inp.wall.is_present();
+    let alpha = inp.kick.local_damping.unwrap_or(0.0);
     let mut stats = WallStats::default();
     // Stand-in for the wall springs when they are off (never read).
     let mut wh_off = [[0.0; 3]; 2];
@@ -582,6 +606,12 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool>(
             whk[1] = [0.0; 3];
         }
         stats.escapes += escaped as u64;
+        if DAMP {
+            fi = local_damping(fi, vi, alpha);
+            if ROT {
+                tq = local_damping(tq, wi, alpha);
+            }
+        }
         f[k] = fi;
         if ROT {
             t[k] = tq;

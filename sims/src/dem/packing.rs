@@ -446,7 +446,7 @@ const FILE_LAYOUT: u32 = 5;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
-/// parts: wall motion, stop, output, energy and layer tags, name; nor the pair list's skin,
+/// parts: wall motion, stop, output, energy, local damping and layer tags, name; nor the pair list's skin,
 /// which never changes the bits: `sims/tests/dem_bench.rs`, the skin test).
 pub fn cache_key(s: &DemScene) -> String {
     format!("{:016x}", cache_hash(s))
@@ -461,6 +461,7 @@ fn cache_hash(s: &DemScene) -> u64 {
     k.stop = Default::default();
     k.output = Default::default();
     k.effects.energy = false;
+    k.effects.local_damping = None;
     k.effects.layer_tags = None;
     k.scene.name = None;
     k.packing.cache = true;

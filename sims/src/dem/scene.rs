@@ -153,6 +153,13 @@ pub struct EffectsSpec {
     pub tangential_friction: bool,
     /// Viscous dashpots from the restitution. Default true.
     pub damping: bool,
+    /// Local (non-viscous) damping coefficient α of Cundall (1987), as PFC applies it to each
+    /// ball: every component of a grain's unbalanced force and torque loses α |F_k| against
+    /// its velocity, F_k − α |F_k| sign(v_k). An isolated impact on a linear spring then
+    /// rebounds with e² = (1 − α)/(1 + α). The collapse only; the pour runs without it.
+    /// Absent = off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local_damping: Option<f64>,
     /// Track the elastic energy stored in contacts (per-pair column). Default false.
     pub energy: bool,
     /// Colour layers; absent = off.
@@ -167,6 +174,7 @@ impl Default for EffectsSpec {
             },
             tangential_friction: true,
             damping: true,
+            local_damping: None,
             energy: false,
             layer_tags: None,
         }
@@ -480,6 +488,15 @@ impl SceneSpec for DemScene {
             )?;
         }
         self.effects.rotational_resistance.validate()?;
+        if let Some(a) = self.effects.local_damping {
+            in_range(
+                "effects.local_damping",
+                a,
+                0.0,
+                0.99,
+                "a coefficient in [0, 0.99]",
+            )?;
+        }
         if let Some(rr) = self.packing.rotational_resistance {
             rr.validate().map_err(|e| FieldError {
                 field: e.field.replacen("effects.", "packing.", 1),

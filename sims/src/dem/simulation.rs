@@ -105,7 +105,7 @@ impl DemSimulation {
             scene.material.density_kg_per_m3,
             setup::needs_rotation(&laws),
         );
-        let solver = Solver::new(
+        let mut solver = Solver::new(
             grains,
             laws,
             setup::collapse_wall(scene),
@@ -116,6 +116,9 @@ impl DemSimulation {
             setup::omega_factor(scene),
             scene.effects.energy,
         );
+        if scene.effects.local_damping.is_some() {
+            solver.set_local_damping(scene.effects.local_damping);
+        }
         Ok(Self {
             solver,
             spacing_m: scene.material.diameter_m,

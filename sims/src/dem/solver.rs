@@ -7,6 +7,7 @@
 //! x ← x + dt v                                 (drift)
 //! pairs rebuilt if a grain moved > skin/2      (neighbours)
 //! F, T at t + dt (contacts, walls, gravity)    (forces; dashpots see the half-step velocity)
+//! F ← F − α|F| sign(v), T likewise             (local damping, if on)
 //! v ← v + ½dt F/m,  ω ← ω + ½dt T/I          (half kick)
 //! ω ← f ω                                      (rotational resistance, if on)
 //! ```
@@ -69,6 +70,10 @@ pub struct Solver {
     pub escapes_total: u64,
     /// ω ← f ω after each step; `None` when that effect is off.
     pub omega_factor: Option<f64>,
+    /// Local damping coefficient α of the summed forces and torques
+    /// ([`super::forces::local_damping`]); `None` when off. Set with
+    /// [`Self::set_local_damping`].
+    local_damping: Option<f64>,
     pub ledger: Option<EnergyLedger>,
     hist: bool,
     /// A fixed work split for the parallel passes (tests; set with [`Self::set_chunks`]);
@@ -114,6 +119,7 @@ impl Solver {
             stats: WallStats::default(),
             escapes_total: 0,
             omega_factor,
+            local_damping: None,
             ledger: None,
             hist,
             chunks: None,
@@ -130,6 +136,14 @@ impl Solver {
             });
         }
         s
+    }
+
+    /// Local damping α of the summed forces and torques from now on (`None`: off). The
+    /// current forces are evaluated again with it, so that the next step opens with them.
+    pub fn set_local_damping(&mut self, alpha: Option<f64>) {
+        self.local_damping = alpha;
+        self.next_d2 = None;
+        self.compute_forces::<false>();
     }
 
     /// The grains at the end of the last step.
@@ -235,6 +249,7 @@ impl Solver {
             kick: Kick {
                 half_dt: 0.5 * self.dt,
                 omega_factor: self.omega_factor,
+                local_damping: self.local_damping,
             },
         };
         if KICK {
