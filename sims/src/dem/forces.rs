@@ -393,11 +393,11 @@ impl Opened {
 
 /// Gather (the second pass), part by part: the buffered cross results of the part's
 /// grains added to the forces and torques the pair pass left, then floor and cylinder,
-/// then the local damping (when on), then (`KICK`) the closing half kick and, into `next` (sized by [`Opened::fit`]), the
-/// next step's opening half kick and drift ([`open_chunk`]). Returns the wall statistics
-/// and (`KICK`) the next step's largest squared displacement since the pair list was built
-/// (else 0). `wall_hist[i]` holds grain i's floor and cylinder tangential springs (empty
-/// unless `HIST`).
+/// then the local damping (when on), then (`KICK`) the closing half kick and, into `next`
+/// (sized by [`Opened::fit`]), the next step's opening half kick and drift ([`open_chunk`]).
+/// Returns the wall statistics and (`KICK`) the next step's largest squared displacement
+/// since the pair list was built (else 0). `wall_hist[i]` holds grain i's floor and
+/// cylinder tangential springs (empty unless `HIST`).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,

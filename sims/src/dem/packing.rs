@@ -446,8 +446,9 @@ const FILE_LAYOUT: u32 = 5;
 const MAGIC: &[u8; 8] = b"TALUSDEM";
 
 /// The hash of everything the packing depends on (the scene without the collapse-only
-/// parts: wall motion, stop, output, energy, local damping and layer tags, name; nor the pair list's skin,
-/// which never changes the bits: `sims/tests/dem_bench.rs`, the skin test).
+/// parts: wall motion, stop, output, energy, local damping and layer tags, name; nor the
+/// pair list's skin, which never changes the bits: `sims/tests/dem_bench.rs`, the skin
+/// test).
 pub fn cache_key(s: &DemScene) -> String {
     format!("{:016x}", cache_hash(s))
 }
