@@ -414,6 +414,8 @@ fn local_damping_rebounds_an_impact_with_its_restitution() {
 #[test]
 fn local_damping_of_force_and_torque_slows_a_rolling_sphere_by_one_minus_alpha() {
     let (th, alpha) = (10f64, 0.5);
+    // `incline_with` writes its argument after `rotational_resistance = ` in `[effects]`:
+    // free rotation, then the damping on a line of its own in the same table.
     let rr = format!("{{ model = \"off\" }}\nlocal_damping = {alpha}");
     let (_, v1, t1, _) = incline_with(th, &rr, 0.02, 0.01);
     let (_, v2, t2, _) = incline_with(th, &rr, 0.02, 0.02);
