@@ -62,7 +62,7 @@ fn main() {
         Command::Import(a) => cli::import::main(a),
     };
     if let Err(e) = result {
-        eprintln!("error: {e}");
+        talus_sims::note!("error: {e}");
         std::process::exit(1);
     }
 }

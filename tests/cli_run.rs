@@ -188,15 +188,11 @@ fn check_json_reports_the_cost_and_the_paper_particle_counts() {
 /// A DEM run shows its pour advancing, then says what the pour gave before the collapse: the
 /// grain count, which must be that of the first frame, and the bulk porosity, which for these
 /// monodisperse grains must be 1 − N (π d³/6) / (π r_i² h_i) of that count.
-#[test]
-fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
+/// `talus run` of quick-dem-a2 into `out`, stopped by its time limit after its pour and
+/// eleven steps.
+fn eleven_steps_of_quick_dem_a2(out: &std::path::Path) -> Command {
     let root = env!("CARGO_MANIFEST_DIR");
-    let out = std::env::temp_dir().join(format!("talus-cli-pour-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    // An empty cache of its own, so that it pours (and says so) whatever ran before.
-    let cache = out.with_extension("cache");
-    let _ = std::fs::remove_dir_all(&cache);
-    let o = talus_cmd(&[
+    talus_cmd(&[
         "run",
         &format!("{root}/scenes/quick-dem-a2.toml"),
         "--out",
@@ -206,9 +202,19 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
         "--threads",
         "1",
     ])
-    .env("TALUS_CACHE", &cache)
-    .output()
-    .unwrap();
+}
+
+#[test]
+fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
+    let out = std::env::temp_dir().join(format!("talus-cli-pour-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    // An empty cache of its own, so that it pours (and says so) whatever ran before.
+    let cache = out.with_extension("cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let o = eleven_steps_of_quick_dem_a2(&out)
+        .env("TALUS_CACHE", &cache)
+        .output()
+        .unwrap();
     let e = stderr(&o);
     let line = e
         .lines()
@@ -241,6 +247,42 @@ fn a_dem_run_logs_the_grain_count_and_porosity_of_its_pour() {
     assert!((0.3..0.6).contains(&interior), "{line}");
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(&cache);
+}
+
+/// A run whose stderr and stdout nobody reads (closed pipes, as after `| head` or a closed
+/// log) ends as the same run with its output read does: what it has to say on the side is
+/// lost, not the run.
+#[test]
+fn closed_output_pipes_do_not_change_how_a_run_ends() {
+    let run = |read: bool| {
+        let out =
+            std::env::temp_dir().join(format!("talus-cli-pipes-{read}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let mut child = eleven_steps_of_quick_dem_a2(&out)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let (code, said) = if read {
+            let o = child.wait_with_output().unwrap();
+            (o.status.code(), stderr(&o))
+        } else {
+            // Closed read ends: every write to stdout or stderr fails with a broken pipe.
+            drop(child.stdout.take());
+            drop(child.stderr.take());
+            (child.wait().unwrap().code(), String::new())
+        };
+        let json = std::fs::read_to_string(out.join("status.json")).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        (code, json, said)
+    };
+    let (code, json, said) = run(true);
+    // The ordinary end of this scene: its time limit, before the deposit rests.
+    assert!(json.contains("stop.max_time_s reached"), "{json}");
+    assert!(said.contains("packing: "), "{said}");
+    let (code_closed, json_closed, _) = run(false);
+    assert!(!json_closed.contains("panicked"), "{json_closed}");
+    assert_eq!((code_closed, json_closed), (code, json));
 }
 
 const QUICK_SPH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/quick-sph-a2.toml");

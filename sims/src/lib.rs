@@ -7,6 +7,17 @@
 //! - `sph`, `dem`: the two solvers;
 //! - `observables`, `output`, `runner`: deposit measurements, files, the run loop.
 
+/// `eprintln!` for what a run tells the user on the side (progress, warnings, notes): a
+/// stderr that is closed or a pipe nobody reads is ignored, where `eprintln!` would panic and
+/// end a run that had nothing wrong with it.
+#[macro_export]
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let _ = ::std::writeln!(::std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod dem;
 pub mod neighbours;
 pub mod observables;

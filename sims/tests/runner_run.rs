@@ -340,3 +340,59 @@ fn a_thread_count_far_above_the_cores_is_refused_before_any_work() {
     assert!(e.to_string().contains("available cores"), "{e}");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
+
+/// A run that lasts many times its estimated t_f (here by a long hold of the rest test) keeps
+/// recording to its end: history rows and frames evenly for 4× their counts, then at an
+/// interval that doubles after every further count, so the record of a long settling grows
+/// with the logarithm of its length.
+#[test]
+fn a_run_far_past_its_estimate_keeps_a_sparser_record_to_its_end() {
+    use talus_sims::scene::SceneSpec;
+    let dir = temp_dir("run-long");
+    let mut scene = toy_scene();
+    let est = scene.estimate();
+    let t_est = est.estimated_steps as f64 * est.dt_seconds;
+    scene.stop.hold_time_s = Some(40.0 * t_est);
+    let summary = run_scene(&scene, ToySim::new, &dir, &opts(1)).unwrap();
+    assert!(summary.simulated_seconds > 40.0 * t_est);
+
+    let rows: Vec<f64> = read(&dir, "history.csv")
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    // 20 rows over t_est: evenly for 80 rows, to 79/19 t_est; then 20 rows a doubling.
+    let n = scene.output.history_rows as f64;
+    let even = 4.0 * n;
+    let gaps: Vec<f64> = rows.windows(2).map(|w| (w[1] - w[0]) / t_est).collect();
+    let base = 1.0 / (n - 1.0);
+    for (k, g) in gaps.iter().enumerate().take(even as usize - 1) {
+        assert!((g / base - 1.0).abs() < 0.05, "row gap {k}: {g} vs {base}");
+    }
+    let largest = gaps.iter().cloned().fold(0.0, f64::max);
+    assert!(largest > 3.0 * base, "no sparser rows: {gaps:?}");
+    // The doubling schedule: 80 rows at `base` reach 79 base; the k-th batch of 20 more is
+    // 20 × 2^k base long, so t_f is reached within K = ⌈log2((t_f/base − 79)/40 + 1)⌉
+    // batches, the last gap at most 2^K base and the rows at most 80 + 20 K plus the stop's
+    // (an even cadence to t_f would need t_f/base ≈ 760).
+    let t_f = summary.simulated_seconds / (base * t_est);
+    let batches = ((t_f - (even - 1.0)) / (2.0 * n) + 1.0).log2().ceil();
+    let second_last = rows[rows.len() - 2];
+    assert!(
+        summary.simulated_seconds - second_last <= 2f64.powf(batches) * base * t_est * 1.001,
+        "the record ends {} before the stop",
+        summary.simulated_seconds - second_last
+    );
+    assert!(
+        rows.len() <= (even + n * batches + 1.0) as usize,
+        "{} rows, {batches} batches",
+        rows.len()
+    );
+    // Frames follow the same rule with their own count, and the stop's frame is the last.
+    let frames = timesteps(&read(&dir, "frames.pvd"));
+    assert!(
+        frames.iter().rev().nth(1).unwrap() > &(20.0 * t_est),
+        "{frames:?}"
+    );
+    assert_eq!(*frames.last().unwrap(), summary.simulated_seconds);
+}

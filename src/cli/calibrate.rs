@@ -196,7 +196,7 @@ fn rotation(args: RotationArgs) -> CliResult {
         evals: Mutex::new(Vec::new()),
     };
     std::fs::create_dir_all(args.out.join("logs"))?;
-    eprintln!(
+    talus_sims::note!(
         "calibrating {} ({}) on {} with a = {:?}, range [{lo:.4e}, {hi:.4e}]",
         args.model.name(),
         args.model.parameter_desc(),
@@ -226,7 +226,7 @@ fn rotation(args: RotationArgs) -> CliResult {
     }
     let evals = ctx.evals.lock().map_err(|_| "evaluation log poisoned")?;
     let report = report(&ctx, &evals, "complete").map_err(|e| e.to_string())?;
-    eprintln!(
+    talus_sims::note!(
         "best {} = {:.4e} (misfit {:.3e}); interval [{:.4e}, {:.4e}]; {}",
         args.model.parameter_desc(),
         report.best,
@@ -310,7 +310,7 @@ impl Ctx {
                 )
             })
             .collect();
-        eprintln!(
+        talus_sims::note!(
             "  {} = {p:.4e}: {}; misfit {:.3e} ({:.0} s)",
             self.model.parameter_desc(),
             line.join("; "),

@@ -70,7 +70,7 @@ pub fn main(args: Args) -> CliResult {
             Ok(r) => reports.push(r),
             Err(e) if args.scenes.len() == 1 => return Err(e),
             Err(e) => {
-                eprintln!("error: {e}");
+                talus_sims::note!("error: {e}");
                 failed += 1;
             }
         }
@@ -87,8 +87,8 @@ pub fn main(args: Args) -> CliResult {
     for r in &reports {
         for w in &r.warnings {
             match args.scenes.len() {
-                1 => eprintln!("warning: {w}"),
-                _ => eprintln!("warning: {}: {w}", r.scene),
+                1 => talus_sims::note!("warning: {w}"),
+                _ => talus_sims::note!("warning: {}: {w}", r.scene),
             }
         }
     }

@@ -92,7 +92,7 @@ impl Runner for PresetRunner {
 fn theory(out: &Path) -> CliResult {
     let t = talus_reports::report::theory_report(talus_reports::report::PAPER_A_RANGE, 25.0, 100)?;
     let law = &t.d_over_cbrt_v_law;
-    eprintln!(
+    talus_sims::note!(
         "theory (α_r = 25°): a_t = {:.3}; d/V^(1/3) ≈ {:.3} a^{:.3} (R² = {:.4}) over a ∈ [0.55, 5.5]; paper: 0.9 a^0.55, R² 0.99",
         t.a_t, law.k, law.n, law.r_squared
     );
@@ -123,7 +123,7 @@ pub fn main(args: Args) -> CliResult {
     theory(&args.out)?;
     let parallel = args.jobs as usize;
     let runner = PresetRunner(TalusProcess::for_jobs(parallel)?);
-    eprintln!(
+    talus_sims::note!(
         "sweep: {} {} presets, {parallel} at a time, {} threads each, into {}",
         jobs.len(),
         if args.paper { "paper" } else { "quick" },
@@ -136,7 +136,7 @@ pub fn main(args: Args) -> CliResult {
         .filter(|r| matches!(r.outcome, Outcome::Failed(_)))
         .count();
     if let Some((k, n)) = args.shard {
-        eprintln!(
+        talus_sims::note!(
             "shard {k}/{n}: {} of {} runs complete; once every shard is done, `talus reproduce{} --out {}` \
              (it finds them complete and runs nothing) writes the report",
             results.len() - failed,
@@ -160,7 +160,7 @@ pub fn main(args: Args) -> CliResult {
         Ok(())
     } else {
         for m in &o.report.missing {
-            eprintln!("missing: {m}");
+            talus_sims::note!("missing: {m}");
         }
         Err(format!(
             "the report at {} is incomplete: {failed} of {} runs did not complete (its missing parts are marked in the page)",

@@ -14,6 +14,7 @@
 //! refused, naming the holder's PID), and a directory that holds a run is never replaced
 //! without `--force`.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -119,18 +120,20 @@ pub fn main(args: Args) -> CliResult {
             if let Some(RunError::Interrupted { .. } | RunError::InterruptedSetup { .. }) =
                 e.downcast_ref::<RunError>()
             {
-                eprintln!("{e}");
+                talus_sims::note!("{e}");
                 std::process::exit(code);
             }
             // Interrupted before the first step (during a pour): same exit code.
             if interrupt.load(Ordering::Relaxed) {
-                eprintln!("error: {e}");
+                talus_sims::note!("error: {e}");
                 std::process::exit(code);
             }
             return Err(e);
         }
     };
-    println!(
+    // A closed stdout (`| head`) loses this line, not the run's exit status.
+    let _ = writeln!(
+        std::io::stdout(),
         "{}: complete after {} steps, t_f = {:.4} s: h_f/r_i = {:.4}, (r_f - r_i)/r_i = {:.4}, \
          repose angle = {:.2} deg, dE/E_Pi = {:.4} -> {}",
         summary.scene,
@@ -193,7 +196,7 @@ fn dispatch(
             // it gave, against the target, before hours of collapse.
             if !opts.quiet {
                 let target = s.packing.porosity_target;
-                eprintln!("{} (target {target})", sim.packing_report());
+                talus_sims::note!("{} (target {target})", sim.packing_report());
             }
             Ok(sim)
         }),

@@ -92,7 +92,7 @@ impl TalusProcess {
 /// One progress line per sweep event, on stderr.
 pub fn print_event(e: &Event) {
     match e {
-        Event::Started { name } => eprintln!("  started  {name}"),
+        Event::Started { name } => talus_sims::note!("  started  {name}"),
         Event::Finished {
             name,
             outcome,
@@ -104,7 +104,7 @@ pub fn print_event(e: &Event) {
                 Outcome::Completed => "complete".to_string(),
                 Outcome::Failed(why) => format!("FAILED: {why}"),
             };
-            eprintln!("  [{done}/{total}] {name}: {what}");
+            talus_sims::note!("  [{done}/{total}] {name}: {what}");
         }
     }
 }

@@ -100,7 +100,7 @@ pub fn main(args: Args) -> CliResult {
     validate_points(&plan, &text, &a.scene)?;
     let parallel = a.jobs as usize;
     let runner = ProcessRunner(TalusProcess::for_jobs(parallel)?);
-    eprintln!(
+    talus_sims::note!(
         "study: {} points ({} knobs) of {}, {parallel} at a time, {} threads each, into {}",
         plan.points.len(),
         plan.sweeps.len(),
@@ -109,7 +109,7 @@ pub fn main(args: Args) -> CliResult {
         a.out.join("runs").display()
     );
     for n in &plan.notes {
-        eprintln!("  note: {n}");
+        talus_sims::note!("  note: {n}");
     }
     let runs = study::execute(&plan, &text, &a.out, parallel, &runner, &mut print_event)?;
     let failed = runs.iter().filter(|r| r.is_err()).count();
@@ -128,10 +128,10 @@ pub fn main(args: Args) -> CliResult {
     let s = study::analyse(&name, &plan, &runs, tolerance);
     let o = study::write(&s, &a.out)?;
     match &s.cheapest_within_tolerance {
-        Some(p) => eprintln!("cheapest within tolerance: {p}"),
-        None => eprintln!("no point is within tolerance"),
+        Some(p) => talus_sims::note!("cheapest within tolerance: {p}"),
+        None => talus_sims::note!("no point is within tolerance"),
     }
-    eprintln!("wall speed: {}", s.wall_speed_claim.sentence);
+    talus_sims::note!("wall speed: {}", s.wall_speed_claim.sentence);
     println!("{}", o.index_html.display());
     if failed > 0 {
         return Err(format!(

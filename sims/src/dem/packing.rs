@@ -419,7 +419,7 @@ fn resume_pour(sol: &mut Solver, c: &PourCheckpoint) {
         solver_state::load(sol, &mut r)
     });
     match loaded {
-        Ok(()) => eprintln!(
+        Ok(()) => crate::note!(
             "resuming the pour from {} (t = {:.4} s simulated)",
             c.path.display(),
             sol.time
@@ -427,7 +427,7 @@ fn resume_pour(sol: &mut Solver, c: &PourCheckpoint) {
         Err(e) => {
             let aside = c.path.with_extension("ckpt.corrupt");
             let _ = std::fs::rename(&c.path, &aside);
-            eprintln!(
+            crate::note!(
                 "warning: the pour checkpoint {} cannot be used ({e}; moved to {}): pouring from the start",
                 c.path.display(),
                 aside.display()
@@ -586,7 +586,7 @@ fn read_or_set_aside(path: &Path) -> Option<Packing> {
         Err(e) => {
             let aside = path.with_extension("bin.corrupt");
             let _ = std::fs::rename(path, &aside);
-            eprintln!("warning: {e}; moved to {}, pouring again", aside.display());
+            crate::note!("warning: {e}; moved to {}, pouring again", aside.display());
             None
         }
     }

@@ -70,7 +70,7 @@ impl DemSimulation {
             // The settled check is followed by the packing's own report.
             if !st.settled() && last.is_none_or(|l| l.elapsed() >= every) {
                 last = Some(std::time::Instant::now());
-                eprintln!("{}", st.line(start.elapsed().as_secs_f64()));
+                crate::note!("{}", st.line(start.elapsed().as_secs_f64()));
             }
         };
         let p = packing::settled_column(

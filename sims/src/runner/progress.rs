@@ -87,7 +87,7 @@ impl Reporter {
                 bar.set_message(message(p, e_k, past, self.shown));
             }
             Kind::Log { start } => {
-                eprintln!(
+                crate::note!(
                     "[{:>7.0} s] {:.1}% of est. t_f  {}",
                     start.elapsed().as_secs_f64(),
                     percent(p.time_s, self.t_f_est_s),
@@ -103,9 +103,9 @@ impl Reporter {
             Kind::Quiet => {}
             Kind::Bar { bar } => {
                 bar.finish_and_clear();
-                eprintln!("{line}");
+                crate::note!("{line}");
             }
-            Kind::Log { .. } => eprintln!("{line}"),
+            Kind::Log { .. } => crate::note!("{line}"),
         }
     }
 }

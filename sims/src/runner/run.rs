@@ -28,8 +28,8 @@ use crate::output::{
 use crate::scene::{limits, SceneSpec, WallMotion};
 use crate::sim::{Checkpoint, PhysicsError, SetupError, Simulation};
 
-/// Frames and history rows continue at their cadence past the estimated t_f, up to this
-/// many times the requested count.
+/// Frames and history rows continue at their cadence past the estimated t_f up to this many
+/// times the requested count, and then at an interval that doubles after every further count.
 const OVERRUN_FACTOR: u64 = 4;
 
 /// Checkpoints kept in `checkpoints/`: the newest two, so a corrupt newest one still
@@ -262,7 +262,7 @@ where
         ));
     }
     if status == "killed" && !opts.quiet {
-        eprintln!(
+        crate::note!(
             "{}: status.json says \"running\" but no process holds its lock: the run was killed",
             dir.display()
         );
@@ -291,7 +291,7 @@ where
             Err(e) => {
                 let aside = path.with_extension("ckpt.corrupt");
                 let _ = std::fs::rename(&path, &aside);
-                eprintln!(
+                crate::note!(
                     "warning: skipping checkpoint {}: {e} (moved to {})",
                     path.display(),
                     aside.display()
@@ -320,12 +320,12 @@ where
                 .flatten()
                 .any(|e| is_pour_checkpoint(&e.file_name().to_string_lossy()));
             if pouring {
-                eprintln!(
+                crate::note!(
                     "{} stopped during its pour: starting it again from its scene.toml, with the pour's checkpoint",
                     dir.display()
                 );
             } else {
-                eprintln!(
+                crate::note!(
                     "no checkpoint in {} (the run stopped before its first one): starting it again from its scene.toml",
                     dir.join("checkpoints").display()
                 );
@@ -340,7 +340,7 @@ where
         return start_fresh(scene, build, dir, &restart, lock);
     };
     if !opts.quiet {
-        eprintln!("resuming from {}", path.display());
+        crate::note!("resuming from {}", path.display());
     }
     let rundir = RunDir::create(dir)?;
     remove_stray_temporaries(dir);
@@ -865,8 +865,8 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         r.section("runner")?;
         let e_pi = r.value()?;
         self.wall_before_s = r.value()?;
-        c.frames = r.value()?;
-        c.probes = r.value()?;
+        c.frames = c.frames.resumed(r.value()?);
+        c.probes = c.probes.resumed(r.value()?);
         r.array_into(&mut self.rows)?;
         r.array_into(&mut self.dt_samples)?;
         let frames: Vec<f64> = r.array()?;
