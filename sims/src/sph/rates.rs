@@ -105,7 +105,24 @@ struct Image<'a> {
     v_rho: Option<[f64; 3]>,
 }
 
-impl Image<'_> {
+impl<'a> Image<'a> {
+    /// Particle k of `f` as seen by a neighbour (`d` holds its σ/ρ² and m/ρ), with the
+    /// artificial stress `r_as` the pair uses; `wall` for an active wall particle.
+    #[inline(always)]
+    fn of(f: &Fields<'a>, d: &Derived<'a>, k: usize, r_as: Option<&'a Sym>, wall: bool) -> Self {
+        Self {
+            x: f.x[k],
+            v: f.v[k],
+            rho: f.rho[k],
+            sig_over: &d.sig_over[k],
+            mass: f.mass[k],
+            vol: d.vol[k],
+            r_as,
+            wall,
+            v_rho: None,
+        }
+    }
+
     /// The floor's ghost of this (soil) image: mirrored in z = 0, with the no-slip velocity
     /// −v and the continuity velocity (v_x, v_y, −v_z); the rest of its state is copied.
     #[inline(always)]
@@ -226,78 +243,52 @@ fn diffusion_flux(p: &Params, rho_diff: f64, grad_over_r: f64, r2: f64) -> f64 {
     p.dd * rho_diff * (-grad_over_r) * r2 / (r2 + p.dd_eta2)
 }
 
-/// The soil pair (i, j): i's share into `acc`, j's share returned. Same terms as [`pair`],
-/// each computed once.
+/// What the pair (i, image j) added to i, without j's mass and volume: what the symmetric
+/// pass turns into j's share ([`pair_sym`]).
+#[derive(Clone, Copy)]
+struct PairTerms {
+    /// ∇_i W_ij.
+    g: [f64; 3],
+    /// v_ij · ∇_i W_ij of Eq. (3), with the continuity velocity of a ghost (0 when i's
+    /// continuity leaves j out).
+    vg: f64,
+    /// The density-diffusion flux per unit V_j ([`diffusion_flux`]; 0 when that effect is
+    /// off or continuity leaves j out).
+    flux: f64,
+    /// T_ij ∇_i W_ij of Eq. (4), T_ij = σ_i/ρ_i² + σ_j/ρ_j² − Π_ij δ + f^n (R_i + R_j)
+    /// (0 when i is a wall particle).
+    tg: [f64; 3],
+}
+
+/// The soil pair (i, j), i < j, formed once by [`pair`]: i's share into `acc`, j's share
+/// returned. ∇_j W_ji = −∇_i W_ij and v_ji = −v_ij, so j gets the same continuity term with
+/// m_i, the diffusion flux with its sign reversed (ρ_i − ρ_j) and V_i, and −m_i T_ij ∇_i W_ij
+/// (T is symmetric in i and j: Newton's third law); its velocity gradient is formed from the
+/// stored ∇_i W_ij in [`gather`].
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn pair_sym<const AV: bool, const AS: bool, const DD: bool>(
     acc: &mut Acc,
     p: &Params,
-    (xi, vi, rho_i, sig_i_over, m_i, vol_i): (&[f64; 3], &[f64; 3], f64, &Sym, f64, f64),
-    (xj, vj, rho_j, sig_j_over, m_j, vol_j): (&[f64; 3], &[f64; 3], f64, &Sym, f64, f64),
-    r_ij: Option<(&Sym, &Sym)>,
+    i: Image<'_>,
+    j: Image<'_>,
 ) -> Slot {
-    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let h = p.kernel.h;
-    if r2 >= 4.0 * h * h || r2 == 0.0 {
+    let Some(t) = pair::<AV, AS, true, DD>(acc, p, &i.x, &i.v, i.rho, i.sig_over, i.r_as, j) else {
         return Slot::default();
-    }
-    let r = r2.sqrt();
-    let gw = p.kernel.grad_over_r(r);
-    let g = [d[0] * gw, d[1] * gw, d[2] * gw];
-    let vij = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
-    let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
-    let vg = vij[0] * g[0] + vij[1] * g[1] + vij[2] * g[2];
-    acc.drho += m_j * vg;
-    // Density diffusion, j's share: the same flux with the sign reversed and i's volume.
-    let mut drho_j = m_i * vg;
+    };
+    let mut drho = i.mass * t.vg;
     if DD {
-        let flux = diffusion_flux(p, rho_j - rho_i, gw, r2);
-        acc.drho += flux * vol_j;
-        drho_j -= flux * vol_i;
-    }
-    for (row, va) in acc.grad_v.iter_mut().zip(vij) {
-        for (l, gb) in row.iter_mut().zip(g) {
-            *l -= vol_j * va * gb;
-        }
-    }
-    let phi = phi_ij(h, vx, r2);
-    let phi_abs = phi.abs();
-    if phi_abs > acc.phi_max {
-        acc.phi_max = phi_abs;
-    }
-    let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + sig_j_over[k]);
-    if AV {
-        let pi = p.av.pi_from_phi(vx, phi, 0.5 * (rho_i + rho_j));
-        t[0] -= pi;
-        t[1] -= pi;
-        t[2] -= pi;
-    }
-    if AS {
-        if let Some((ri, rj)) = r_ij {
-            let f = (p.kernel.w(r) * p.inv_w_dx).powf(p.as_n);
-            for k in 0..6 {
-                t[k] += f * (ri[k] + rj[k]);
-            }
-        }
-    }
-    let tg = [
-        t[0] * g[0] + t[3] * g[1] + t[5] * g[2],
-        t[3] * g[0] + t[1] * g[1] + t[4] * g[2],
-        t[5] * g[0] + t[4] * g[1] + t[2] * g[2],
-    ];
-    for (a, t) in acc.acc.iter_mut().zip(tg) {
-        *a += m_j * t;
+        drho -= t.flux * i.vol;
     }
     Slot {
-        drho: drho_j,
-        g,
-        acc: [-m_i * tg[0], -m_i * tg[1], -m_i * tg[2]],
+        drho,
+        g: t.g,
+        acc: [-i.mass * t.tg[0], -i.mass * t.tg[1], -i.mass * t.tg[2]],
     }
 }
 
-/// Accumulate the pair (i, image j) into `acc`.
+/// The physics of one pair, written once for both passes: accumulate the pair (i, image j)
+/// into `acc` (Eq. 3 with the density diffusion, the velocity gradient, |φ_ij| of Eq. 17 and,
+/// for a soil i, Eq. 4) and return its terms for [`pair_sym`]; `None` outside the support.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
@@ -309,18 +300,24 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     sig_i_over: &Sym,
     r_i: Option<&Sym>,
     j: Image<'_>,
-) {
+) -> Option<PairTerms> {
     let d = [xi[0] - j.x[0], xi[1] - j.x[1], xi[2] - j.x[2]];
     let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     let h = p.kernel.h;
     if r2 >= 4.0 * h * h || r2 == 0.0 {
-        return;
+        return None;
     }
     let r = r2.sqrt();
     let gw = p.kernel.grad_over_r(r);
     let g = [d[0] * gw, d[1] * gw, d[2] * gw];
     let vij = [vi[0] - j.v[0], vi[1] - j.v[1], vi[2] - j.v[2]];
     let vx = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
+    let mut terms = PairTerms {
+        g,
+        vg: 0.0,
+        flux: 0.0,
+        tg: [0.0; 3],
+    };
     // Eq. (3): dρ_i/dt = Σ m_j v_ij · ∇_i W_ij, over soil (and ghost) images only for a soil
     // particle: the wall is not soil mass, and a receding wall would otherwise "stretch" the
     // soil next to it (a known artefact of dynamic boundaries in continuity). Measured with
@@ -331,9 +328,11 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
             Some(v) => [vi[0] - v[0], vi[1] - v[1], vi[2] - v[2]],
             None => vij,
         };
-        acc.drho += j.mass * (vr[0] * g[0] + vr[1] * g[1] + vr[2] * g[2]);
+        terms.vg = vr[0] * g[0] + vr[1] * g[1] + vr[2] * g[2];
+        acc.drho += j.mass * terms.vg;
         if DD {
-            acc.drho += diffusion_flux(p, j.rho - rho_i, gw, r2) * j.vol;
+            terms.flux = diffusion_flux(p, j.rho - rho_i, gw, r2);
+            acc.drho += terms.flux * j.vol;
         }
     }
     // ∂v^α/∂x^β = Σ (m_j/ρ_j)(v_j − v_i)^α ∂_β W_ij.
@@ -343,20 +342,24 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
             *l -= vol * va * gb;
         }
     }
-    let phi = phi_ij(h, vx, r2).abs();
-    if phi > acc.phi_max {
-        acc.phi_max = phi;
+    let phi = phi_ij(h, vx, r2);
+    let phi_abs = phi.abs();
+    if phi_abs > acc.phi_max {
+        acc.phi_max = phi_abs;
     }
     if SOIL_I {
         // Eq. (4), with ∂W/∂x^β summed over β (the printed α is a typo): Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij δ + f^n (R_i + R_j)) ∇W.
         let mut t: Sym = std::array::from_fn(|k| sig_i_over[k] + j.sig_over[k]);
         if AV {
-            let pi = p.av.pi_ij(vx, r2, 0.5 * (rho_i + j.rho));
+            // Π_ij of Monaghan (1992) from the φ_ij already formed (the kernel's h is the
+            // viscosity's).
+            let pi = p.av.pi_from_phi(vx, phi, 0.5 * (rho_i + j.rho));
             t[0] -= pi;
             t[1] -= pi;
             t[2] -= pi;
         }
         if AS {
+            // Gray, Monaghan & Swift 2001: f_ijⁿ (R_i + R_j), f_ij = W(r_ij)/W(Δx).
             if let (Some(ri), Some(rj)) = (r_i, j.r_as) {
                 let f = (p.kernel.w(r) * p.inv_w_dx).powf(p.as_n);
                 for k in 0..6 {
@@ -364,11 +367,16 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
                 }
             }
         }
-        let m = j.mass;
-        acc.acc[0] += m * (t[0] * g[0] + t[3] * g[1] + t[5] * g[2]);
-        acc.acc[1] += m * (t[3] * g[0] + t[1] * g[1] + t[4] * g[2]);
-        acc.acc[2] += m * (t[5] * g[0] + t[4] * g[1] + t[2] * g[2]);
+        terms.tg = [
+            t[0] * g[0] + t[3] * g[1] + t[5] * g[2],
+            t[3] * g[0] + t[1] * g[1] + t[4] * g[2],
+            t[5] * g[0] + t[4] * g[1] + t[2] * g[2],
+        ];
+        for (a, t) in acc.acc.iter_mut().zip(terms.tg) {
+            *a += j.mass * t;
+        }
     }
+    Some(terms)
 }
 
 /// Compute the rates of every particle in `f` into `out` (same length as `f.x`) from the
@@ -507,17 +515,7 @@ fn gather_wall<const PL: bool, const JA: bool, const DD: bool>(
         if i >= f.n_soil {
             continue;
         }
-        let soil = Image {
-            x: f.x[i],
-            v: f.v[i],
-            rho: f.rho[i],
-            sig_over: &d.sig_over[i],
-            mass: f.mass[i],
-            vol: d.vol[i],
-            r_as: None,
-            wall: false,
-            v_rho: None,
-        };
+        let soil = Image::of(f, d, i, None, false);
         pair::<false, false, false, DD>(&mut acc, p, xj, vj, rho_j, sig_over, None, soil);
         if p.floor && xj[2] + soil.x[2] < two_h {
             let ghost = soil.floor_ghost();
@@ -556,54 +554,29 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
     }
     let two_h = p.kernel.support();
     for (i, acc_out) in range.zip(rows.iter_mut()) {
-        let (xi, vi, rho_i, m_i) = (&f.x[i], &f.v[i], f.rho[i], f.mass[i]);
-        let (sig_over_i, vol_i) = (&d.sig_over[i], d.vol[i]);
         let r_i = tensile_stress::<AS>(f, i);
+        let me = Image::of(f, d, i, None, false);
+        let xi = &me.x;
         let mut acc = Acc::default();
         let row = nl.of(i);
         let first = off[i] as usize - base;
         for (&j, slot) in row.iter().zip(&mut slots[first..first + row.len()]) {
             let j = j as usize;
-            let xj = &f.x[j];
             let r_j = tensile_stress::<AS>(f, j);
             let r_pair = (r_i.is_some() || r_j.is_some())
                 .then(|| (r_i.unwrap_or(&ZERO), r_j.unwrap_or(&ZERO)));
+            let (ri, rj) = (r_pair.map(|r| r.0), r_pair.map(|r| r.1));
             if j >= f.n_soil {
+                let xj = &f.x[j];
                 let d2 =
                     (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
                 acc.touches_wall |= d2 < two_h * two_h;
-                let image = Image {
-                    x: *xj,
-                    v: f.v[j],
-                    rho: f.rho[j],
-                    sig_over: &d.sig_over[j],
-                    mass: f.mass[j],
-                    vol: d.vol[j],
-                    r_as: r_pair.map(|r| r.1),
-                    wall: true,
-                    v_rho: None,
-                };
-                pair::<AV, AS, true, DD>(
-                    &mut acc,
-                    p,
-                    xi,
-                    vi,
-                    rho_i,
-                    sig_over_i,
-                    r_pair.map(|r| r.0),
-                    image,
-                );
+                let wall = Image::of(f, d, j, rj, true);
+                pair::<AV, AS, true, DD>(&mut acc, p, xi, &me.v, me.rho, me.sig_over, ri, wall);
                 *slot = Slot::default();
             } else {
-                let rho_j = f.rho[j];
-                let m_j = f.mass[j];
-                *slot = pair_sym::<AV, AS, DD>(
-                    &mut acc,
-                    p,
-                    (xi, vi, rho_i, sig_over_i, m_i, vol_i),
-                    (xj, &f.v[j], rho_j, &d.sig_over[j], m_j, d.vol[j]),
-                    r_pair,
-                );
+                let soil = Image::of(f, d, j, rj, false);
+                *slot = pair_sym::<AV, AS, DD>(&mut acc, p, Image { r_as: ri, ..me }, soil);
             }
         }
         *acc_out = acc;
@@ -651,7 +624,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
     for &(e, i) in hp.incoming_of(j) {
         let s = &hp.slots[e as usize];
         let (vi, vol_i) = (&f.v[i as usize], d.vol[i as usize]);
-        // vol_i v_ij as `pair_sym` formed it.
+        // vol_i v_ij, with v_ij as [`pair`] formed it.
         let a = [
             vol_i * (vi[0] - vj[0]),
             vol_i * (vi[1] - vj[1]),
@@ -682,18 +655,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
             let r_n = tensile_stress::<AS>(f, n);
             let r_pair = (r_j.is_some() || r_n.is_some())
                 .then(|| (r_j.unwrap_or(&ZERO), r_n.unwrap_or(&ZERO)));
-            let image = Image {
-                x: xn,
-                v: f.v[n],
-                rho: f.rho[n],
-                sig_over: &d.sig_over[n],
-                mass: f.mass[n],
-                vol: d.vol[n],
-                r_as: r_pair.map(|r| r.1),
-                wall: false,
-                v_rho: None,
-            }
-            .floor_ghost();
+            let image = Image::of(f, d, n, r_pair.map(|r| r.1), false).floor_ghost();
             pair::<AV, AS, true, DD>(acc, p, xj, vj, rho_j, sig_over, r_pair.map(|r| r.0), image);
         };
         // A neighbour's ghost is within 2h only if z_j + z_n < 2h; none is when even the
@@ -708,18 +670,7 @@ fn gather<const AV: bool, const AS: bool, const PL: bool, const JA: bool, const 
         }
         if 2.0 * xj[2] < two_h {
             let r_self = r_j.map(|_| r_j.unwrap_or(&ZERO));
-            let image = Image {
-                x: *xj,
-                v: *vj,
-                rho: rho_j,
-                sig_over,
-                mass: f.mass[j],
-                vol: d.vol[j],
-                r_as: r_self,
-                wall: false,
-                v_rho: None,
-            }
-            .floor_ghost();
+            let image = Image::of(f, d, j, r_self, false).floor_ghost();
             pair::<AV, AS, true, DD>(&mut acc, p, xj, vj, rho_j, sig_over, r_self, image);
         }
     }
