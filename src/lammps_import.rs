@@ -7,12 +7,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use talus_sims::dem::lammps_dump::{read_dump, Snapshot};
-use talus_sims::dem::scene::G;
 use talus_sims::dem::DemScene;
 use talus_sims::observables::{deposit_profile, front, h_center, h_wall, repose_surface, Deposit};
 use talus_sims::output::{FrameFormat, HistoryRow, RunDir, RunFacts, RunState, Status, Summary};
 use talus_sims::runner::run::scene_text;
-use talus_sims::scene::{SceneSpec, WallMotion};
+use talus_sims::scene::{SceneSpec, WallMotion, GRAVITY};
 use talus_sims::sim::{Field, ParticleView, Progress};
 
 /// What an import produced.
@@ -232,7 +231,7 @@ fn write_run(
         for k in 0..s.pos.len() {
             let v = s.vel[k];
             ke += 0.5 * mass[k] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            pe += mass[k] * G * s.pos[k][2];
+            pe += mass[k] * GRAVITY * s.pos[k][2];
             if let Some(w) = &s.omega {
                 let w = w[k];
                 let i = 0.4 * mass[k] * s.radius[k] * s.radius[k];

@@ -223,7 +223,7 @@ fn a_pour_reports_each_settle_check() {
         assert_eq!(st.t_fall_s, last.t_fall_s);
     }
     let first = seen[0];
-    let g = talus_sims::dem::scene::G;
+    let g = talus_sims::scene::GRAVITY;
     let fall = 0.5 * g * first.time_s.powi(2);
     assert!(
         fall < 1e-3 * d,

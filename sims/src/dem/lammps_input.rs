@@ -10,8 +10,8 @@
 use std::fmt::Write as _;
 
 use super::contact::linear::{damping_ratio_from_restitution, dashpot_coefficient};
-use super::scene::{DemScene, RotationalResistance, G};
-use crate::scene::common::{SceneSpec, WallMotion};
+use super::scene::{DemScene, RotationalResistance};
+use crate::scene::common::{SceneSpec, WallMotion, GRAVITY};
 
 /// Where LAMMPS writes the frames, relative to the directory of the script: one file per
 /// dump step, `frames/dump.STEP.txt`, and the final state, `final.dump`.
@@ -37,7 +37,8 @@ pub struct LammpsExport {
 /// another, e.g. the t_f of the talus run to compare with).
 pub fn default_end_time_s(s: &DemScene) -> f64 {
     let e = s.estimate();
-    1.5 * e.estimated_steps as f64 * e.dt_seconds + 2.0 * (2.0 * s.geometry.h_i_m() / G).sqrt()
+    1.5 * e.estimated_steps as f64 * e.dt_seconds
+        + 2.0 * (2.0 * s.geometry.h_i_m() / GRAVITY).sqrt()
 }
 
 /// The half-width of the simulation box [m]: grains that leave it are lost (boundary f f f),
@@ -322,7 +323,7 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
     line(&format!("pair_coeff      * * {pair_words}"));
     line(&format!(
         "fix             grav all gravity {} vector 0 0 -1",
-        num(G)
+        num(GRAVITY)
     ));
     line("fix             integrate all nve/sphere");
     line(&format!(

@@ -20,12 +20,13 @@
 
 use super::grains::Grains;
 use super::rng::{fnv1a64, SplitMix64};
-use super::scene::{DemScene, G};
+use super::scene::DemScene;
 use super::setup;
 use super::solver::Solver;
 use super::solver_state;
 use super::vec3::V3;
 use crate::output::checkpoint::{CheckpointReader, CheckpointWriter};
+use crate::scene::common::GRAVITY;
 use crate::sim::SetupError;
 use crate::walls::{Cylinder, Motion};
 use std::path::{Path, PathBuf};
@@ -298,7 +299,7 @@ pub fn pluviate_resumable(
         grains,
         laws,
         wall,
-        [0.0, 0.0, -G],
+        [0.0, 0.0, -GRAVITY],
         s.dt_s(),
         s.numerics.skin_fraction * m.diameter_m,
         setup::needs_history(&laws),
@@ -309,7 +310,7 @@ pub fn pluviate_resumable(
         resume_pour(&mut sol, c);
     }
     // Every grain has had time to fall from the top and to bounce a few times.
-    let t_fall = 1.5 * (2.0 * z_top / G).sqrt();
+    let t_fall = 1.5 * (2.0 * z_top / GRAVITY).sqrt();
     let check_every = 200u64;
     let mut last_save = std::time::Instant::now();
     loop {

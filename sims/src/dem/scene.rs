@@ -8,14 +8,11 @@ use super::contact::linear::{
 };
 use crate::scene::common::{
     check_time_step, CostEstimate, FieldError, GeometrySpec, OutputSpec, SceneHeader, SceneSpec,
-    StopSpec, WallMotion, WallSpec, MAX_LAYER_TAGS,
+    StopSpec, WallMotion, WallSpec, GRAVITY, MAX_LAYER_TAGS,
 };
 use serde::{Deserialize, Serialize};
 
 pub use super::rotational_resistance::RotationalResistance;
-
-/// Standard gravity [m/s²] (the theory crate's value).
-pub const G: f64 = talus_theory::G;
 
 /// A whole DEM scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -363,11 +360,14 @@ impl DemScene {
             return (0.0, 0.0);
         }
         match self.wall.u_r_m_per_s {
-            Some(u) => (u, talus_theory::midi_number(u, dp, g.r_i_m, g.h_i_m(), G)),
+            Some(u) => (
+                u,
+                talus_theory::midi_number(u, dp, g.r_i_m, g.h_i_m(), GRAVITY),
+            ),
             None => {
                 let i = self.wall.midi_number.unwrap_or(1e-3);
                 (
-                    talus_theory::wall_speed_from_midi(i, dp, g.r_i_m, g.h_i_m(), G),
+                    talus_theory::wall_speed_from_midi(i, dp, g.r_i_m, g.h_i_m(), GRAVITY),
                     i,
                 )
             }
@@ -650,7 +650,7 @@ impl SceneSpec for DemScene {
             let r_f = g.r_i_m * talus_theory::cone_runout_ratio(g.aspect_ratio, 25.0);
             (r_f - g.r_i_m) / u_r
         } else {
-            3.0 * (g.h_i_m() / G).sqrt()
+            3.0 * (g.h_i_m() / GRAVITY).sqrt()
         };
         let steps = (t_f / dt).ceil() as u64;
         CostEstimate {

@@ -4,10 +4,10 @@
 use super::chunks::Chunks;
 use super::grains::Grains;
 use super::packing::{self, Packing, Porosity};
-use super::scene::{DemScene, G};
+use super::scene::DemScene;
 use super::setup;
 use super::solver::{EnergyLedger, Solver};
-use crate::scene::common::SceneSpec;
+use crate::scene::common::{SceneSpec, GRAVITY};
 use crate::sim::{
     Energies, Field, ParticleView, PhysicsError, Progress, SetupError, SetupOptions, Simulation,
 };
@@ -109,7 +109,7 @@ impl DemSimulation {
             grains,
             laws,
             setup::collapse_wall(scene),
-            [0.0, 0.0, -G],
+            [0.0, 0.0, -GRAVITY],
             scene.dt_s(),
             scene.numerics.skin_fraction * scene.material.diameter_m,
             setup::needs_history(&laws),

@@ -1,6 +1,6 @@
 //! The §3.1 stop rule and the minimal run loop the solvers' tests use.
 
-use crate::scene::{GeometrySpec, StopSpec};
+use crate::scene::{GeometrySpec, StopSpec, GRAVITY};
 use crate::sim::{Energies, PhysicsError, Progress, Simulation};
 
 /// When a run ends (paper §3.1): (1) no contact between the moving wall and the soil and
@@ -45,7 +45,7 @@ impl StopRule {
     /// the hold time defaults to the same time, over which a grain or particle that is
     /// still falling would have moved by the column's height.
     pub fn from_spec(stop: &StopSpec, geometry: &GeometrySpec) -> Self {
-        let t_fall = (2.0 * geometry.h_i_m() / talus_theory::G).sqrt();
+        let t_fall = (2.0 * geometry.h_i_m() / GRAVITY).sqrt();
         Self::new(
             stop.kinetic_energy_fraction,
             stop.creep_fraction,

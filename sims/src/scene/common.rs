@@ -2,6 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Gravity g [m/s²], along −z, of every solver in this crate: the theory crate's
+/// [`talus_theory::G`] = 9.81 (standard gravity, 9.80665 m/s², to three figures), so the
+/// simulations and the theory's wall speed (Eq. 19) and energies (Eqs. 25–26) share one value.
+pub const GRAVITY: f64 = talus_theory::G;
+
 /// A validation failure of one field, before the loader adds file, line and column.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field} = {value}: expected {expected}")]

@@ -6,13 +6,10 @@
 use super::{lattice, timestep};
 use crate::scene::common::{
     check_time_step, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader,
-    SceneSpec, StopSpec, WallMotion, WallSpec, MAX_LAYER_TAGS,
+    SceneSpec, StopSpec, WallMotion, WallSpec, GRAVITY, MAX_LAYER_TAGS,
 };
 use crate::scene::limits;
 use serde::{Deserialize, Serialize};
-
-/// Standard gravity [m/s²] (the same constant as the theory crate).
-pub const GRAVITY: f64 = talus_theory::G;
 
 /// A whole SPH scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -304,6 +301,18 @@ impl SphScene {
             g.r_i_m,
             g.h_i_m(),
             GRAVITY,
+        )
+    }
+
+    /// The time step of Eqs. (16)–(18) at rest ([`timestep::rest_time_step`]) for this
+    /// scene's h, sound speed (Eq. 17 text), Courant number and safety factor.
+    pub fn rest_time_step(&self) -> f64 {
+        let n = &self.numerics;
+        timestep::rest_time_step(
+            n.h(),
+            self.material.sound_speed(),
+            n.courant,
+            n.time_step_factor,
         )
     }
 
@@ -642,7 +651,7 @@ impl SceneSpec for SphScene {
                 }
             ),
         )?;
-        let dt = timestep::rest_time_step(self);
+        let dt = self.rest_time_step();
         check_time_step(
             (
                 "numerics.time_step_factor",
@@ -657,7 +666,7 @@ impl SceneSpec for SphScene {
 
     fn estimate(&self) -> CostEstimate {
         let particles = self.particle_count();
-        let dt = timestep::rest_time_step(self);
+        let dt = self.rest_time_step();
         let u_r = self.wall_speed();
         let steps = (self.duration_s() / dt).ceil().min(1e18) as u64;
         let (stored, active) = self.wall_count();
@@ -678,5 +687,20 @@ impl SceneSpec for SphScene {
             estimated_particle_steps: particles as f64 * steps as f64,
             peak_memory_bytes: memory,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Eqs. (16)–(18): at h = 1.2 Δx = 6 mm and the paper's soil, dt = 0.2 h / c = 1.657e-5 s
+    /// (c = 72.42 m/s from K = 5 MPa, ν = 0.3, ρ = 1540).
+    #[test]
+    fn paper_rest_step() {
+        let s = SphScene::paper(2.0);
+        assert!((s.material.sound_speed() - 72.42).abs() < 0.01);
+        let dt = s.rest_time_step();
+        assert!((dt - 1.657e-5).abs() < 0.001e-5, "{dt}");
     }
 }

@@ -8,12 +8,12 @@ use super::kernel::CubicSpline;
 use super::lattice;
 use super::monaghan_artificial_viscosity::ArtificialViscosity;
 use super::rates::{self, Fields, HalfPairs, Params, Rate};
-use super::scene::{InitialStress, SphScene, WallStress, GRAVITY};
+use super::scene::{InitialStress, SphScene, WallStress};
 use super::state::{Columns, Optional, WallStore};
 use super::tensor::Sym;
 use super::timestep;
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::scene::common::{SceneSpec, WallMotion};
+use crate::scene::common::{SceneSpec, WallMotion, GRAVITY};
 use crate::sim::{Energies, ParticleView, PhysicsError, Progress, SetupError, SetupOptions};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder, Motion};
 use rayon::prelude::*;
@@ -240,7 +240,7 @@ impl SphSimulation {
             x_at_build: Vec::with_capacity(cap),
             step: 0,
             time: 0.0,
-            dt_last: timestep::rest_time_step(scene),
+            dt_last: scene.rest_time_step(),
             touching: false,
             domain_radius: 4.0 * r_final.max(g.r_i_m) + g.h_i_m() * 4.0,
             floor: true,

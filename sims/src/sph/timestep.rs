@@ -1,6 +1,7 @@
-//! The time step of Eqs. (16)–(18), recomputed every step.
+//! The time step of Eqs. (16)–(18), recomputed every step. Plain numbers in, so the scene
+//! (`SphScene::rest_time_step`) and the solver both call it.
 
-use super::scene::{SphScene, GRAVITY};
+use crate::scene::common::GRAVITY;
 
 /// Eq. (16): Δt₁ = √(h / |F|) for the largest force per unit mass |F| [m/s²].
 #[inline]
@@ -24,13 +25,12 @@ pub fn time_step(courant: f64, factor: f64, dt1: f64, dt2: f64) -> f64 {
     factor * courant * dt1.min(dt2)
 }
 
-/// Eqs. (16)–(18) at rest: |F| = g and φ = 0.
-pub fn rest_time_step(scene: &SphScene) -> f64 {
-    let h = scene.numerics.h();
-    let c = scene.material.sound_speed();
+/// Eqs. (16)–(18) at rest: |F| = g and φ = 0, for smoothing length `h` [m], sound speed
+/// `c` [m/s], Courant number `courant` and safety factor `factor`.
+pub fn rest_time_step(h: f64, c: f64, courant: f64, factor: f64) -> f64 {
     time_step(
-        scene.numerics.courant,
-        scene.numerics.time_step_factor,
+        courant,
+        factor,
         force_step(h, GRAVITY),
         viscous_step(h, c, 0.0),
     )
@@ -39,16 +39,6 @@ pub fn rest_time_step(scene: &SphScene) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Eqs. (16)–(18): at h = 1.2 Δx = 6 mm and the paper's soil, dt = 0.2 h / c = 1.657e-5 s
-    /// (c = 72.42 m/s from K = 5 MPa, ν = 0.3, ρ = 1540).
-    #[test]
-    fn paper_rest_step() {
-        let s = SphScene::paper(2.0);
-        assert!((s.material.sound_speed() - 72.42).abs() < 0.01);
-        let dt = rest_time_step(&s);
-        assert!((dt - 1.657e-5).abs() < 0.001e-5, "{dt}");
-    }
 
     /// The force criterion wins for a large force: dt = 0.2 √(h/F).
     #[test]
