@@ -16,7 +16,6 @@ fn step_cost(c: &mut Criterion) {
     minimal.effects.artificial_stress = false;
     minimal.effects.plastic_strain = false;
     minimal.effects.layer_tags = false;
-    minimal.effects.energy = false;
     let mut g = c.benchmark_group("sph_step_a0.55");
     g.sample_size(10);
     for (name, scene) in [("all_effects", &all), ("required_only", &minimal)] {

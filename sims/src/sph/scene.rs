@@ -95,9 +95,6 @@ pub struct EffectsSpec {
     pub plastic_strain: bool,
     /// Horizontal and vertical layer tags per particle (Figs. 7, 8).
     pub layer_tags: bool,
-    /// Energy bookkeeping. The runner always needs the soil's kinetic and potential energy
-    /// for the §3.1 stop rule, so this flag only records that the scene asked for it.
-    pub energy: bool,
     /// δ-SPH density diffusion (Molteni & Colagrossi 2009; DualSPHysics's default) with
     /// coefficient `numerics.density_diffusion_delta`. Off by default, as in the paper (plain
     /// Eq. 3): continuity alone lets the density drift far beyond the elastic strain
@@ -114,7 +111,6 @@ impl Default for EffectsSpec {
             artificial_stress: true,
             plastic_strain: true,
             layer_tags: true,
-            energy: true,
             density_diffusion: false,
         }
     }
@@ -693,6 +689,9 @@ impl SceneSpec for SphScene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::loader::{SceneErrorKind, SceneSource};
+    use crate::scene::reference::minimal_scene;
+    use std::path::Path;
 
     /// Eqs. (16)–(18): at h = 1.2 Δx = 6 mm and the paper's soil, dt = 0.2 h / c = 1.657e-5 s
     /// (c = 72.42 m/s from K = 5 MPa, ν = 0.3, ρ = 1540).
@@ -702,5 +701,23 @@ mod tests {
         assert!((s.material.sound_speed() - 72.42).abs() < 0.01);
         let dt = s.rest_time_step();
         assert!((dt - 1.657e-5).abs() < 0.001e-5, "{dt}");
+    }
+
+    /// SPH has no `effects.energy`: the runner always keeps the soil's energy, which the stop
+    /// rule needs, so there is nothing to switch. A scene that sets it (older scene files do)
+    /// is refused with the key, its line and the keys `[effects]` has.
+    #[test]
+    fn effects_energy_is_refused_by_name() {
+        let text = format!("{}[effects]\nenergy = true\n", minimal_scene(Method::Sph));
+        let e = SceneSource::from_text(Path::new("old.toml"), text, &[])
+            .and_then(|s| s.scene::<SphScene>())
+            .unwrap_err();
+        assert_eq!(e.kind, SceneErrorKind::Schema);
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("old.toml:7:1: effects.energy = true: unknown field `energy`")
+                && msg.contains("`density_diffusion`"),
+            "{msg}"
+        );
     }
 }
