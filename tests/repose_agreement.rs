@@ -1,6 +1,8 @@
-//! The run's repose angle (talus_sims::observables, Huber by reweighted least squares) and the
-//! report's (talus_reports::fit, Huber by Nelder–Mead) are two implementations of one
-//! definition: over the same bins they must agree.
+//! The run's repose angle (talus_sims::observables) and the report's (talus_reports::fit) are
+//! one line fit (talus_fit::huber_line) over points each side finds for itself: the run from
+//! its particles, in metres; the report from the run's files, in units of r_i, keeping the
+//! bins of the window the run's summary names. The report must find the run's bins and
+//! then give the run's angle.
 
 use talus_reports::fit::repose::fit_repose_in;
 use talus_sims::observables::synthetic::cone_lattice;
@@ -34,14 +36,16 @@ fn run_and_report_fit_the_same_repose_angle() {
     assert_agree(&r, &h, &run, r_i, "cone", 25.0);
 }
 
-/// The report's fit over (r, h) [r_i] in the run's window uses the run's bins, gives its
-/// angle within 0.05°, and both are the lattice's `alpha` within 1.5°.
+/// The report's fit over (r, h) [r_i] in the run's window uses the run's bins and gives its
+/// angle within 1e-9° (the same line, but through points scaled by 1/r_i, which rounds), and
+/// both are the lattice's `alpha` within 1.5°.
 fn assert_agree(r: &[f64], h: &[f64], run: &Deposit, r_i: f64, what: &str, alpha: f64) {
     let window = (run.window.0 / r_i, run.window.1 / r_i);
     let report = fit_repose_in(r, h, Some(window), what).unwrap();
     assert_eq!(report.points, run.fit_bins);
+    assert_eq!(report.r_window, [window.0, window.1]);
     assert!(
-        (report.angle_deg - run.repose_angle_deg).abs() < 0.05,
+        (report.angle_deg - run.repose_angle_deg).abs() < 1e-9,
         "report {} vs run {}",
         report.angle_deg,
         run.repose_angle_deg

@@ -1,10 +1,10 @@
 //! Fits, figures and reports over talus run directories.
 //!
-//! `records` reads the files of docs/run-directory.md; `fit` makes the repose-angle and
-//! power-law fits (argmin); `theory` is the one door to the closed-form theory; `figures`
-//! draws the paper's Figs. 3–17 as SVG (plotters); `report` assembles `report.json` and
-//! `html` the self-contained `index.html`. [`cli`] is the entry point shared by
-//! `talus report` and the `talus-report` binary.
+//! `records` reads the files of docs/run-directory.md; `fit` makes the repose-angle fit (the
+//! Huber line of `talus-fit`) and the power-law fit (argmin); `theory` is the one door to the
+//! closed-form theory; `figures` draws the paper's Figs. 3–17 as SVG (plotters); `report`
+//! assembles `report.json` and `html` the self-contained `index.html`. [`cli`] is the entry
+//! point shared by `talus report` and the `talus-report` binary.
 
 pub mod calibration;
 pub mod error;

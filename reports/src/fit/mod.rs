@@ -1,4 +1,5 @@
-//! Fits made with argmin: the repose angle of one deposit and the d/V^(1/3) power law over runs.
+//! The fits: the repose angle of one deposit (the Huber line of `talus-fit`, the one the run's
+//! own measurement fits) and the d/V^(1/3) power law over runs (argmin's Nelder–Mead).
 
 pub mod power_law;
 pub mod repose;

@@ -19,22 +19,26 @@
 //!
 //! **Robust line.** h = c + b r minimises the Huber loss Σ ρ_δ(h_i − c − b r_i) with
 //! δ = 1.345 σ̂ (95 % efficiency for Gaussian noise; Huber 1981), σ̂ = 1.4826 MAD of the ordinary
-//! least-squares residuals, minimised with argmin's Nelder–Mead from the OLS line.
-//! α_r = atan(−b). The 95 % interval uses the Huber weights w_i = min(1, δ/|r_i|) at the solution:
-//! se(b)² = [Σ w_i r_i² / (m − 2)] / Σ w_i (r_i − r̄_w)², t_{0.975, m−2}, mapped through atan.
+//! least-squares residuals, by iteratively reweighted least squares from the OLS line
+//! ([`talus_fit::huber_line`]: the run's own measurement fits the same line).
+//! α_r = atan(−b). The 95 % interval uses the Huber weights w_i = min(1, δ/|e_i|) at the
+//! solution (e_i the residuals): se(b)² = [Σ w_i e_i² / (m − 2)] / Σ w_i (r_i − r̄_w)²,
+//! t_{0.975, m−2}, mapped through atan.
 
-use argmin::core::{CostFunction, Error};
 use serde::Serialize;
+use talus_fit::{huber_line, huber_weight, HUBER_K};
 
-use super::stats::{median, ols_line, t975};
+use super::stats::t975;
 use crate::error::ReportError;
 
 /// Lower and upper fractions of h_max in the fit window, and the crest fraction.
 pub const WINDOW_LOW: f64 = 0.15;
 pub const WINDOW_HIGH: f64 = 0.85;
 pub const CREST: f64 = 0.95;
-/// Huber tuning constant (multiples of σ̂).
-pub const HUBER_K: f64 = 1.345;
+/// Least robust scale σ̂ [r_i] of the interval's weights: where at least half the bins lie
+/// exactly on a line (δ = 0, and the fit is the OLS line), a zero δ would give every bin off
+/// that line weight 0.
+const SIGMA_FLOOR: f64 = 1e-9;
 
 /// The fitted repose line, in units of r_i.
 #[derive(Debug, Clone, Serialize)]
@@ -53,35 +57,6 @@ pub struct ReposeFit {
     pub points: usize,
     /// The window's r/r_i range.
     pub r_window: [f64; 2],
-}
-
-struct Huber<'a> {
-    r: &'a [f64],
-    h: &'a [f64],
-    delta: f64,
-}
-
-/// Huber's ρ_δ(e): e²/2 for |e| ≤ δ, δ(|e| − δ/2) beyond.
-pub fn huber_rho(e: f64, delta: f64) -> f64 {
-    if e.abs() <= delta {
-        0.5 * e * e
-    } else {
-        delta * (e.abs() - 0.5 * delta)
-    }
-}
-
-impl CostFunction for Huber<'_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-    fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
-        let s: f64 = self
-            .r
-            .iter()
-            .zip(self.h)
-            .map(|(r, h)| huber_rho(h - p[0] - p[1] * r, self.delta))
-            .sum();
-        Ok(s / (self.delta * self.delta))
-    }
 }
 
 /// The (r, h) bins that the window rule keeps.
@@ -143,33 +118,17 @@ pub fn fit_repose_in(
             }
         )));
     }
-    let (c0, b0) = ols_line(&x, &y);
-    let res0: Vec<f64> = x.iter().zip(&y).map(|(xi, yi)| yi - c0 - b0 * xi).collect();
-    let abs0: Vec<f64> = res0.iter().map(|e| e.abs()).collect();
-    let sigma = (1.4826 * median(&abs0)).max(1e-9);
-    let delta = HUBER_K * sigma;
-    let span = x[m - 1] - x[0];
-    let best = super::minimise_2d(
-        Huber {
-            r: &x,
-            h: &y,
-            delta,
-        },
-        [c0, b0],
-        [
-            0.05 * c0.abs().max(0.1),
-            0.05 * b0.abs().max(0.1) / span.max(1e-3),
-        ],
-        &format!("repose angle of {what}"),
-    )?;
-    let [c, b] = best;
+    let points: Vec<(f64, f64)> = x.iter().copied().zip(y.iter().copied()).collect();
+    let fit = huber_line(&points);
+    let (c, b) = (fit.line.intercept, fit.line.slope);
     if b.is_nan() || b >= 0.0 {
         return Err(err(format!(
             "the free surface rises outward (slope {b:.4}); the profile is not a deposit"
         )));
     }
-    let e: Vec<f64> = x.iter().zip(&y).map(|(xi, yi)| yi - c - b * xi).collect();
-    let w: Vec<f64> = e.iter().map(|ei| (delta / ei.abs()).min(1.0)).collect();
+    let delta = fit.delta.max(HUBER_K * SIGMA_FLOOR);
+    let e: Vec<f64> = points.iter().map(|&p| fit.line.residual(p)).collect();
+    let w: Vec<f64> = e.iter().map(|&ei| huber_weight(ei, delta)).collect();
     let sw: f64 = w.iter().sum();
     let xw = w.iter().zip(&x).map(|(wi, xi)| wi * xi).sum::<f64>() / sw;
     let sxx: f64 = w
@@ -180,13 +139,12 @@ pub fn fit_repose_in(
     let s2 = w.iter().zip(&e).map(|(wi, ei)| wi * ei * ei).sum::<f64>() / (m - 2) as f64;
     let half = t975(m - 2) * (s2 / sxx).sqrt();
     let angle = |slope: f64| (-slope).atan().to_degrees();
-    let rms = (e.iter().map(|v| v * v).sum::<f64>() / m as f64).sqrt();
     Ok(ReposeFit {
         angle_deg: angle(b),
         angle_ci95_deg: [angle(b + half), angle(b - half)],
         intercept: c,
         slope: b,
-        rms_residual: rms,
+        rms_residual: fit.line.rms_residual(&points),
         points: m,
         r_window: [x[0], x[m - 1]],
     })
@@ -195,12 +153,6 @@ pub fn fit_repose_in(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn huber_is_quadratic_inside_and_linear_outside() {
-        assert_eq!(huber_rho(0.5, 1.0), 0.125);
-        assert_eq!(huber_rho(-3.0, 1.0), 2.5);
-    }
 
     #[test]
     fn window_drops_flat_top_and_toe() {

@@ -1,4 +1,4 @@
-//! Small statistics helpers for confidence intervals.
+//! Student's t quantile for confidence intervals.
 
 /// Two-sided 95 % quantile t_{0.975, ν} of Student's t distribution with ν degrees of freedom.
 ///
@@ -24,29 +24,6 @@ pub fn t975(dof: usize) -> f64 {
     }
 }
 
-/// Median of `v` (copied and sorted; `v` must be non-empty).
-pub fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let m = s.len() / 2;
-    if s.len().is_multiple_of(2) {
-        0.5 * (s[m - 1] + s[m])
-    } else {
-        s[m]
-    }
-}
-
-/// Ordinary least-squares line y = c + b x: returns (c, b). Needs two distinct x.
-pub fn ols_line(x: &[f64], y: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    let mx = x.iter().sum::<f64>() / n;
-    let my = y.iter().sum::<f64>() / n;
-    let sxx: f64 = x.iter().map(|xi| (xi - mx) * (xi - mx)).sum();
-    let sxy: f64 = x.iter().zip(y).map(|(xi, yi)| (xi - mx) * (yi - my)).sum();
-    let b = sxy / sxx;
-    (my - b * mx, b)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,13 +37,5 @@ mod tests {
         assert!((t975(60) - 2.000).abs() < 1e-3);
         assert!((t975(120) - 1.980).abs() < 1e-3);
         assert!((t975(1_000_000) - 1.95996).abs() < 1e-4);
-    }
-
-    #[test]
-    fn median_and_ols_on_hand_examples() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
-        let (c, b) = ols_line(&[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0]);
-        assert!((c - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12);
     }
 }

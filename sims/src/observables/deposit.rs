@@ -1,9 +1,14 @@
 //! Final height h_f, runout r_f and repose angle α_r of a deposit (paper §3.3, Figs. 11–14).
 
 use super::solid_fraction_surface::solid_fraction_surface;
-use super::volume_surface::{volume_repose, volume_surface, VolumeSurface};
+use super::surface::{repose_line, volume_repose, VolumeSurface};
+use super::volume_surface::volume_surface;
 use super::Profile;
 use crate::sim::ParticleView;
+
+// The height window lives in `surface`, which both surfaces' fits share; it is also reachable
+// here, its path before, for callers that use it.
+pub use super::surface::{REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW};
 
 /// Bins whose centre lies within this fraction of r_i make up "the centre" (h_f).
 pub const CENTRE_FRACTION_OF_R_I: f64 = 0.1;
@@ -13,12 +18,6 @@ pub const TOE_MIN_HEIGHT_SPACINGS: f64 = 0.5;
 pub const TOE_MIN_COVERAGE: f64 = 0.25;
 /// Runs of at most this many bins that fail the test do not end the deposit.
 pub const TOE_MAX_GAP_BINS: usize = 1;
-/// The repose fit uses the surface between these fractions of h_f.
-pub const REPOSE_WINDOW: (f64, f64) = (0.15, 0.85);
-/// …and only bins at least this many spacings high: a bin one particle thick is a monolayer
-/// on the floor (the apron a coarse SPH deposit spreads at zero confining stress), whose top
-/// is the particle size, not a point of the sloping surface.
-pub const REPOSE_MIN_HEIGHT_SPACINGS: f64 = 1.5;
 
 /// What the final surface says about the deposit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,81 +218,6 @@ fn toe(profile: &Profile) -> Option<f64> {
     last.map(|k| profile.r_out_m[k])
 }
 
-/// Huber tuning constant, in multiples of the residuals' robust scale (95 % efficiency for
-/// Gaussian noise; Huber 1981) — the same line as the reports' fit (`talus_reports::fit`).
-pub const HUBER_K: f64 = 1.345;
-
-/// α_r = atan(−c₁) [°] of the [`huber_line`] through `points`, and the RMS vertical misfit
-/// of the points about it [m].
-pub(crate) fn repose_line(points: &[(f64, f64)]) -> (f64, f64) {
-    let (c0, c1) = huber_line(points);
-    let ss: f64 = points.iter().map(|&(r, h)| (h - c0 - c1 * r).powi(2)).sum();
-    ((-c1).atan().to_degrees(), (ss / points.len() as f64).sqrt())
-}
-
-/// Robust line h = c₀ + c₁ r: the minimiser of Σ ρ_δ(h − c₀ − c₁ r) with Huber's ρ_δ,
-/// δ = [`HUBER_K`]·1.4826·MAD of the ordinary least-squares residuals, by iteratively
-/// reweighted least squares (weights min(1, δ/|e|)) from the ordinary line. A bin whose top
-/// particle is missing (a dip of one particle in the surface) then pulls the line little.
-fn huber_line(points: &[(f64, f64)]) -> (f64, f64) {
-    let (mut c0, mut c1) = least_squares_line(points);
-    let mut abs: Vec<f64> = points
-        .iter()
-        .map(|&(r, h)| (h - c0 - c1 * r).abs())
-        .collect();
-    abs.sort_by(f64::total_cmp);
-    let mid = abs.len() / 2;
-    let mad = if abs.len() % 2 == 1 {
-        abs[mid]
-    } else {
-        0.5 * (abs[mid - 1] + abs[mid])
-    };
-    let delta = HUBER_K * 1.4826 * mad;
-    if delta <= 0.0 {
-        return (c0, c1);
-    }
-    for _ in 0..200 {
-        let w = |r: f64, h: f64| (delta / (h - c0 - c1 * r).abs()).min(1.0);
-        let (mut sw, mut sr, mut sh) = (0.0, 0.0, 0.0);
-        for &(r, h) in points {
-            let wi = w(r, h);
-            sw += wi;
-            sr += wi * r;
-            sh += wi * h;
-        }
-        let (r_mean, h_mean) = (sr / sw, sh / sw);
-        let (mut srr, mut srh) = (0.0, 0.0);
-        for &(r, h) in points {
-            let wi = w(r, h);
-            srr += wi * (r - r_mean) * (r - r_mean);
-            srh += wi * (r - r_mean) * (h - h_mean);
-        }
-        let n1 = if srr > 0.0 { srh / srr } else { c1 };
-        let n0 = h_mean - n1 * r_mean;
-        let done = (n1 - c1).abs() <= 1e-14 * (1.0 + c1.abs())
-            && (n0 - c0).abs() <= 1e-14 * (1.0 + c0.abs());
-        (c0, c1) = (n0, n1);
-        if done {
-            break;
-        }
-    }
-    (c0, c1)
-}
-
-/// Ordinary least squares h = c₀ + c₁ r over (r, h) pairs, centred for conditioning.
-fn least_squares_line(points: &[(f64, f64)]) -> (f64, f64) {
-    let n = points.len() as f64;
-    let r_mean = points.iter().map(|p| p.0).sum::<f64>() / n;
-    let h_mean = points.iter().map(|p| p.1).sum::<f64>() / n;
-    let (mut srr, mut srh) = (0.0, 0.0);
-    for &(r, h) in points {
-        srr += (r - r_mean) * (r - r_mean);
-        srh += (r - r_mean) * (h - h_mean);
-    }
-    let c1 = if srr > 0.0 { srh / srr } else { 0.0 };
-    (h_mean - c1 * r_mean, c1)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -424,28 +348,6 @@ mod tests {
         );
     }
 
-    /// One bin missing its top particle: the Huber line stays within 1° of the other nine
-    /// bins' slope and tilts less than a third as much as ordinary least squares.
-    #[test]
-    fn a_one_particle_dip_barely_moves_the_robust_line() {
-        let t = 25f64.to_radians().tan();
-        let mut pts: Vec<(f64, f64)> = (0..10)
-            .map(|k| {
-                let r = 0.01 * k as f64;
-                (r, 0.1 - t * r)
-            })
-            .collect();
-        pts[1].1 -= 0.012;
-        let ols = (-least_squares_line(&pts).1).atan().to_degrees();
-        let rob = (-huber_line(&pts).1).atan().to_degrees();
-        assert!((ols - 25.0).abs() > 2.0, "OLS {ols}");
-        assert!((rob - 25.0).abs() < 1.0, "Huber {rob}");
-        assert!(
-            (rob - 25.0).abs() < (ols - 25.0).abs() / 3.0,
-            "Huber {rob}, OLS {ols}"
-        );
-    }
-
     #[test]
     fn an_empty_or_too_coarse_profile_is_a_typed_error() {
         let none = Particles::sph(0.01, vec![]);
@@ -463,12 +365,5 @@ mod tests {
             matches!(e, Err(DepositError::TooFewSurfaceBins { found: 0, .. })),
             "{e:?}"
         );
-    }
-
-    #[test]
-    fn least_squares_recovers_an_exact_line() {
-        let pts: Vec<(f64, f64)> = (0..5).map(|k| (k as f64, 2.0 - 0.5 * k as f64)).collect();
-        let (c0, c1) = least_squares_line(&pts);
-        assert!((c0 - 2.0).abs() < 1e-14 && (c1 + 0.5).abs() < 1e-14);
     }
 }

@@ -7,6 +7,9 @@
 //!   to for SPH;
 //! - [`solid_fraction_surface`]: the half-bulk solid-fraction surface of a DEM deposit, which
 //!   α_r is fitted to for DEM;
+//! - [`surface`]: what the three above share, below all of them: the sampled surface type,
+//!   its sampling grid, the height window of the repose fit and the fit itself (the Huber
+//!   line of `talus-fit`, which the reports fit too);
 //! - [`energy`]: ΔE/E_Pi and Lube's runout length d/V_i^(1/3) (§3.3, §3.5);
 //! - [`nondeformed`]: the radius r_n of the undisturbed centre (§3.2, Fig. 10);
 //! - [`probes`]: heights at the centre and at the moving wall (Fig. 17), the front and the SPH
@@ -21,6 +24,7 @@ pub mod nondeformed;
 pub mod probes;
 pub mod profile;
 pub mod solid_fraction_surface;
+pub mod surface;
 pub mod volume_surface;
 
 #[cfg(any(test, feature = "test-support"))]

@@ -19,8 +19,7 @@
 //! coarse-grained DEM fields (e.g. Weinhart et al., Granular Matter 14, 2012).
 
 use super::radial;
-use super::volume_surface::VolumeSurface;
-use super::volume_surface::{HALF_WIDTH_SPACINGS, STEP_SPACINGS};
+use super::surface::{VolumeSurface, HALF_WIDTH_SPACINGS, STEP_SPACINGS};
 use crate::sim::ParticleView;
 use std::f64::consts::PI;
 
@@ -142,8 +141,8 @@ mod tests {
     use super::*;
     use crate::observables::deposit::Deposit;
     use crate::observables::deposit_profile;
+    use crate::observables::surface::volume_repose;
     use crate::observables::synthetic::{Particles, SplitMix};
-    use crate::observables::volume_surface::volume_repose;
 
     /// The exact sphere slabs add up to the sphere, and a half slab is half of it.
     #[test]

@@ -1,4 +1,5 @@
-//! The volume-equivalent surface of an SPH deposit, and the repose angle fitted to it.
+//! The volume-equivalent surface of an SPH deposit, which the repose angle is fitted to
+//! ([`volume_repose`]).
 //!
 //! An SPH particle is a volume element of the soil (mass ρ₀ Δx³ on the initial lattice), so
 //! the soil above an annulus has a height: the volume of the particles whose centre lies in
@@ -12,39 +13,14 @@
 //! (tests below) the tops underestimate α_r by up to 5°; the volume height stays within
 //! 1.5° from 5 rows up and within 0.5° from 11.
 
-use super::deposit::{repose_line, REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW};
 use super::radial;
 use crate::sim::ParticleView;
 
-/// Half-width of the radial window of each sample, in spacings: three spacings in all, so
-/// that a window always holds whole particle rows of a staircase surface (measured on 5-row
-/// lattice cones with jitter: a half-width of 1 spacing was up to 7° off, 1.5 within 1.2°).
-pub const HALF_WIDTH_SPACINGS: f64 = 1.5;
-/// Distance between samples, in spacings.
-pub const STEP_SPACINGS: f64 = 0.5;
-/// The fit starts outward of the last sample at least this fraction of h_f high: the end
-/// of the flat top (or the tip).
-pub const CREST_FRACTION: f64 = 0.95;
-
-/// Samples of the volume-equivalent height h_V(r) [m] at radii `r_m` [m].
-#[derive(Debug, Clone, PartialEq)]
-pub struct VolumeSurface {
-    pub r_m: Vec<f64>,
-    pub h_m: Vec<f64>,
-}
-
-/// The repose line fitted to a [`VolumeSurface`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VolumeRepose {
-    /// α_r [°].
-    pub angle_deg: f64,
-    /// RMS vertical misfit of the samples used [m].
-    pub residual_m: f64,
-    /// First and last sample radius used [m].
-    pub window: (f64, f64),
-    /// Samples used.
-    pub samples: usize,
-}
+// The sampling grid, the surface type and its fit live in `surface`, below this module and
+// the DEM surface; they are also reachable here, their path before, for callers that use it.
+pub use super::surface::{
+    volume_repose, VolumeRepose, VolumeSurface, CREST_FRACTION, HALF_WIDTH_SPACINGS, STEP_SPACINGS,
+};
 
 /// h_V(r) at r_k = (k + ½)·s for s = [`STEP_SPACINGS`]·Δx: the particles whose centre's
 /// distance from the axis lies in [r_k − w, r_k + w), w = [`HALF_WIDTH_SPACINGS`]·Δx (the
@@ -83,45 +59,6 @@ pub fn volume_surface(view: &ParticleView<'_>) -> Option<VolumeSurface> {
             .push(count as f64 * vol / (std::f64::consts::PI * (b * b - a * a)));
     }
     Some(out)
-}
-
-/// α_r: the robust (Huber) line through the samples outward of the crest (the last sample at
-/// least [`CREST_FRACTION`]·min(h_f, max h_V) high) and inside the toe r_f, whose height lies
-/// in [`REPOSE_WINDOW`]·h_f and above [`REPOSE_MIN_HEIGHT_SPACINGS`] spacings (the same
-/// height window as the tops' fit). With fewer than 3 such samples, the number found.
-pub fn volume_repose(
-    surface: &VolumeSurface,
-    h_f_m: f64,
-    r_f_m: f64,
-    spacing_m: f64,
-) -> Result<VolumeRepose, usize> {
-    let h_max = surface.h_m.iter().cloned().fold(0.0, f64::max);
-    let crest_h = CREST_FRACTION * h_f_m.min(h_max);
-    let crest = surface
-        .h_m
-        .iter()
-        .rposition(|&h| h >= crest_h)
-        .ok_or(0usize)?;
-    let (lo, hi) = REPOSE_WINDOW;
-    let h_min = (lo * h_f_m).max(REPOSE_MIN_HEIGHT_SPACINGS * spacing_m);
-    let pts: Vec<(f64, f64)> = surface
-        .r_m
-        .iter()
-        .zip(&surface.h_m)
-        .skip(crest + 1)
-        .map(|(&r, &h)| (r, h))
-        .filter(|&(r, h)| r <= r_f_m && h >= h_min && h <= hi * h_f_m)
-        .collect();
-    if pts.len() < 3 {
-        return Err(pts.len());
-    }
-    let (angle_deg, residual_m) = repose_line(&pts);
-    Ok(VolumeRepose {
-        angle_deg,
-        residual_m,
-        window: (pts[0].0, pts[pts.len() - 1].0),
-        samples: pts.len(),
-    })
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use super::number::push_f64;
-use crate::observables::volume_surface::VolumeSurface;
+use crate::observables::surface::VolumeSurface;
 use crate::observables::Profile;
 
 /// One probe of a running simulation (Fig. 17, §3.5).

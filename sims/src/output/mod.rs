@@ -20,7 +20,7 @@ pub use pieces::Piece;
 pub use status::{RunState, Status};
 pub use summary::{RunFacts, Summary};
 
-use crate::observables::volume_surface::VolumeSurface;
+use crate::observables::surface::VolumeSurface;
 use crate::observables::Profile;
 use crate::sim::ParticleView;
 
