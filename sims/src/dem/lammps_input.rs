@@ -338,7 +338,7 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
     } else {
         line("# wall.motion = \"release\": the cylinder is gone at t = 0.");
     }
-    if let Some(alpha) = fx.local_damping {
+    if let Some(alpha) = fx.local_damping_on() {
         // After gravity and the walls: post_force fixes act in the order they are defined,
         // and talus damps the whole unbalanced force, gravity and walls included, as PFC does.
         line("# effects.local_damping: Cundall's local damping of the summed force and torque, the same law");
@@ -481,7 +481,7 @@ mod tests {
     }
 
     /// Local damping becomes `fix damping/cundall α α`, after gravity and both walls; without
-    /// it no such fix is written.
+    /// it, or at α = 0, no such fix is written.
     #[test]
     fn local_damping_becomes_fix_damping_cundall_after_the_forces_it_damps() {
         let s = scene("[effects]\nlocal_damping = 0.28\n");
@@ -489,8 +489,10 @@ mod tests {
         let at = |w: &str| x.input.lines().position(|l| l.starts_with(w)).unwrap();
         let damp = at("fix             local_damping all damping/cundall 0.28 0.28");
         assert!(damp > at("fix             grav") && damp > at("fix             cylinder"));
-        let x = export(&scene(""), &[[0.0, 0.0, 1.6e-4]], &[1.6e-4], "t");
-        assert!(!x.input.contains("damping/cundall"));
+        for off in ["", "[effects]\nlocal_damping = 0\n"] {
+            let x = export(&scene(off), &[[0.0, 0.0, 1.6e-4]], &[1.6e-4], "t");
+            assert!(!x.input.contains("damping/cundall"), "{off}");
+        }
     }
 
     /// The data file reads back (sims::dem::lammps) to the same grains, bit for bit.

@@ -154,13 +154,21 @@ pub struct EffectsSpec {
     /// ball: every component of a grain's unbalanced force and torque loses α |F_k| against
     /// its velocity, F_k − α |F_k| sign(v_k). An isolated impact on a linear spring then
     /// rebounds with e² = (1 − α)/(1 + α). The collapse only; the pour runs without it.
-    /// Absent = off.
+    /// Absent or 0 = off.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub local_damping: Option<f64>,
     /// Track the elastic energy stored in contacts (per-pair column). Default false.
     pub energy: bool,
     /// Colour layers; absent = off.
     pub layer_tags: Option<LayerTags>,
+}
+
+impl EffectsSpec {
+    /// The local damping coefficient when it is on: `local_damping = 0` is off, as if absent,
+    /// so that it costs nothing and exports to a LAMMPS without `fix damping/cundall`.
+    pub fn local_damping_on(&self) -> Option<f64> {
+        self.local_damping.filter(|&a| a > 0.0)
+    }
 }
 
 impl Default for EffectsSpec {

@@ -116,8 +116,8 @@ impl DemSimulation {
             setup::omega_factor(scene),
             scene.effects.energy,
         );
-        if scene.effects.local_damping.is_some() {
-            solver.set_local_damping(scene.effects.local_damping);
+        if let Some(alpha) = scene.effects.local_damping_on() {
+            solver.set_local_damping(Some(alpha));
         }
         Ok(Self {
             solver,
