@@ -1,14 +1,12 @@
 //! Final height h_f, runout r_f and repose angle α_r of a deposit (paper §3.3, Figs. 11–14).
 
 use super::solid_fraction_surface::solid_fraction_surface;
-use super::surface::{repose_line, volume_repose, VolumeSurface};
+use super::surface::{
+    repose_line, volume_repose, VolumeSurface, REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW,
+};
 use super::volume_surface::volume_surface;
 use super::Profile;
 use crate::sim::ParticleView;
-
-// The height window lives in `surface`, which both surfaces' fits share; it is also reachable
-// here, its path before, for callers that use it.
-pub use super::surface::{REPOSE_MIN_HEIGHT_SPACINGS, REPOSE_WINDOW};
 
 /// Bins whose centre lies within this fraction of r_i make up "the centre" (h_f).
 pub const CENTRE_FRACTION_OF_R_I: f64 = 0.1;

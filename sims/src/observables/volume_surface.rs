@@ -1,5 +1,5 @@
 //! The volume-equivalent surface of an SPH deposit, which the repose angle is fitted to
-//! ([`volume_repose`]).
+//! ([`volume_repose`](super::surface::volume_repose)).
 //!
 //! An SPH particle is a volume element of the soil (mass ρ₀ Δx³ on the initial lattice), so
 //! the soil above an annulus has a height: the volume of the particles whose centre lies in
@@ -16,11 +16,7 @@
 use super::radial;
 use crate::sim::ParticleView;
 
-// The sampling grid, the surface type and its fit live in `surface`, below this module and
-// the DEM surface; they are also reachable here, their path before, for callers that use it.
-pub use super::surface::{
-    volume_repose, VolumeRepose, VolumeSurface, CREST_FRACTION, HALF_WIDTH_SPACINGS, STEP_SPACINGS,
-};
+use super::surface::{VolumeSurface, HALF_WIDTH_SPACINGS, STEP_SPACINGS};
 
 /// h_V(r) at r_k = (k + ½)·s for s = [`STEP_SPACINGS`]·Δx: the particles whose centre's
 /// distance from the axis lies in [r_k − w, r_k + w), w = [`HALF_WIDTH_SPACINGS`]·Δx (the
@@ -66,6 +62,7 @@ mod tests {
     use super::*;
     use crate::observables::deposit::Deposit;
     use crate::observables::deposit_profile;
+    use crate::observables::surface::volume_repose;
     use crate::observables::synthetic::{cylinder_lattice, Particles, SplitMix};
 
     /// Cubic lattice of spacing 1 with its x–y origin shifted by `offset` (the lattice and
