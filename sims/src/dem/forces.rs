@@ -13,10 +13,10 @@
 //! a rolling torque), `ETA` (one dashpot coefficient for every pair), `KICK` (the gather
 //! also integrates); an effect that is off costs no branch and no memory in the loops.
 
-use super::contact::pair_law::PairLaw;
+use super::contact::law::ResolvedLaw;
 use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
 use super::grains::Grains;
-use super::pair_batch::{pair_chunk, BatchLaw, Columns, CrossOut, Isa, Sink};
+use super::pair_batch::{pair_chunk, BatchLaw, Columns, CrossOut, Isa, PairOut, Sink};
 use super::pairs::PairList;
 use super::parts::Disjoint;
 use super::vec3::{add, cross, dot, scale, sub, V3};
@@ -24,15 +24,6 @@ use super::verlet::{open_chunk, Ended};
 use crate::walls::{cylinder_gap, floor_gap, Cylinder};
 use rayon::iter::Either;
 use rayon::prelude::*;
-
-/// A cross pair's result for its i: the force on i and n × F_t, from which the second pass
-/// forms the torque R_i (n × F_t) on i (the product the first pass forms for j, the same
-/// bits as [`tangential_torque`]). Zero for pairs not in contact.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct PairOut {
-    pub force: V3,
-    pub n_cross_ft: V3,
-}
 
 /// The three contact kinds' laws and the wall state for one force evaluation.
 #[derive(Debug, Clone, Copy)]
@@ -88,7 +79,7 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     pairs: &mut PairList,
     cross_out: &mut Vec<PairOut>,
     cross_roll: &mut Vec<V3>,
-    law: &PairLaw,
+    law: &ResolvedLaw,
     dt: f64,
     gravity: V3,
 ) {
@@ -99,15 +90,17 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         g.len(),
         "pair list built for another grain set"
     );
-    let np = pairs.len();
     if TANG {
-        assert_eq!(pairs.history.len(), np, "tangential springs missing");
+        assert_eq!(
+            pairs.history.len(),
+            pairs.len(),
+            "tangential springs missing"
+        );
     }
     let (lay, hist) = pairs.layout_mut();
     let n_cross = lay.cross_base.last().copied().unwrap_or(0) as usize;
     cross_out.resize(n_cross, PairOut::default());
     cross_roll.resize(if ROLL { n_cross } else { 0 }, [0.0; 3]);
-    let eta_const = law.eta.unwrap_or((0.0, 0.0));
     let Grains {
         pos,
         vel,
@@ -119,58 +112,25 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         torque,
         inv_inertia,
     } = g;
-    let (pos, vel, radius, mass) = (&pos[..], &vel[..], &radius[..], &mass[..]);
-    let (omega, inv_mass, inv_i) = (&omega[..], &inv_mass[..], &inv_inertia[..]);
+    let cols = Columns {
+        pos,
+        vel,
+        omega,
+        radius,
+        inv_mass,
+        inv_inertia,
+    };
+    let mass = &mass[..];
+    let (law, eta) = (*law, law.eta.unwrap_or((0.0, 0.0)));
     let batched = ROT && TANG && ETA;
     let isa = Isa::detect();
     let (force, torque) = (Disjoint::new(force), Disjoint::new(torque));
     let hist = Disjoint::new(if TANG { hist } else { &mut [] });
     let (cross_d, roll_d) = (Disjoint::new(cross_out), Disjoint::new(cross_roll));
-    let kernel = |i: usize, j: usize, h: &mut V3| -> Option<(V3, V3, V3)> {
-        // SAFETY: i, j < g.len() (the PairList invariant checked above); the rotation
-        // columns have the grains' length whenever ROT (and ROLL implies ROT).
-        let at = |c: &[V3], k: usize| unsafe { *c.get_unchecked(k) };
-        let at1 = |c: &[f64], k: usize| unsafe { *c.get_unchecked(k) };
-        let d = sub(at(pos, j), at(pos, i));
-        let dist2 = dot(d, d);
-        let (ri, rj) = (at1(radius, i), at1(radius, j));
-        let rs = ri + rj;
-        if dist2 >= rs * rs {
-            if TANG {
-                *h = [0.0; 3]; // the contact opened: its history is dropped
-            }
-            return None;
-        }
-        let dist = dist2.sqrt();
-        let n = scale(d, 1.0 / dist);
-        let mut v_rel = sub(at(vel, i), at(vel, j));
-        let mut w_rel = [0.0; 3];
-        if ROT {
-            let (wi, wj) = (at(omega, i), at(omega, j));
-            v_rel = add(v_rel, cross(add(scale(wi, ri), scale(wj, rj)), n));
-            w_rel = sub(wi, wj);
-        }
-        let m_eff = || 1.0 / (at1(inv_mass, i) + at1(inv_mass, j));
-        let eta = if ETA { eta_const } else { law.eta_for(m_eff()) };
-        let (r_eff, inv_i_sum) = if ROLL {
-            (ri * rj / rs, at1(inv_i, i) + at1(inv_i, j))
-        } else {
-            (0.0, 0.0)
-        };
-        let f =
-            law.evaluate::<TANG, ROLL>(n, rs - dist, v_rel, eta, dt, h, w_rel, r_eff, inv_i_sum);
-        let nft = if ROT {
-            cross(n, f.tangential)
-        } else {
-            [0.0; 3]
-        };
-        Some((f.force, nft, f.rolling_torque))
-    };
     (0..lay.bounds.len() - 1).into_par_iter().for_each(|q| {
         let (lo, hi) = (lay.bounds[q] as usize, lay.bounds[q + 1] as usize);
         let (glo, ghi) = (lay.groups[q] as usize, lay.groups[q + 1] as usize);
         let (clo, chi) = (lay.cross_base[q] as usize, lay.cross_base[q + 1] as usize);
-        let gmid = glo + (chi - clo);
         // SAFETY: part q takes its own grains, its group of pairs and its group's cross
         // slots: disjoint from every other part's (the PairList invariant).
         let (f, t) = unsafe { (force.range(lo, hi), torque.range(lo, hi)) };
@@ -181,91 +141,119 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
                 roll_d.range(clo, chi),
             )
         };
-        for (fk, m) in f.iter_mut().zip(&mass[lo..hi]) {
-            *fk = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
-        }
-        t.fill([0.0; 3]);
-        let (pi, pj) = (&lay.pair_i[glo..ghi], &lay.pair_j[glo..ghi]);
         let mut sink = Sink {
             lo,
             force: f,
             torque: t,
         };
-        if batched {
-            // The paper's law, or it with rolling friction: the vectorised batches (the same
-            // bits as the kernel below).
-            let cols = Columns {
-                pos,
-                vel,
-                omega,
-                radius,
-                inv_inertia: inv_i,
-            };
-            let bl = BatchLaw {
-                law,
-                eta: eta_const,
-                dt,
-            };
-            let (nc, (hc, hn)) = (gmid - glo, h.split_at_mut(gmid - glo));
-            let none = || CrossOut {
-                force: &mut [],
-                roll: &mut [],
-            };
-            // SAFETY: the pair indices are < g.len() (checked above), the length of every
-            // column (ROT: the rotation columns exist, inv_inertia among them); every j is
-            // in part q, so is every i past the group's cross pairs; `cr` (and with ROLL
-            // `rr`) has a slot per cross pair.
-            unsafe {
-                pair_chunk::<true, ROLL>(
-                    isa,
-                    bl,
-                    cols,
-                    &pi[..nc],
-                    &pj[..nc],
-                    hc,
-                    &mut sink,
-                    CrossOut {
-                        force: cr,
-                        roll: rr,
-                    },
-                );
-                pair_chunk::<false, ROLL>(
-                    isa,
-                    bl,
-                    cols,
-                    &pi[nc..],
-                    &pj[nc..],
-                    hn,
-                    &mut sink,
-                    none(),
-                );
+        start_from_gravity(&mut sink, &mass[lo..hi], gravity);
+        let part = PartPairs {
+            pi: &lay.pair_i[glo..ghi],
+            pj: &lay.pair_j[glo..ghi],
+            n_cross: chi - clo,
+        };
+        let cross = CrossOut {
+            force: cr,
+            roll: rr,
+        };
+        let law = BatchLaw { law: &law, eta, dt };
+        // SAFETY: the pair indices are < g.len() (checked above), the length of every
+        // column (ROT: the rotation columns exist, ROLL implies ROT); every j is in part q,
+        // so is every i past the group's cross pairs; `cross` has a slot per cross pair.
+        unsafe {
+            if batched {
+                batched_pairs::<ROLL>(isa, law, cols, part, h, &mut sink, cross);
+            } else {
+                scalar_pairs::<ROT, TANG, ROLL, ETA>(law, cols, part, h, &mut sink, cross);
             }
-            return;
         }
-        // Stand-in for the spring of a law without one (never read).
-        let mut h_off = [0.0; 3];
-        for (k, (&i, &j)) in pi.iter().zip(pj).enumerate() {
-            let hk = if TANG { &mut h[k] } else { &mut h_off };
-            let (i, j) = (i as usize, j as usize);
-            let is_cross = k < gmid - glo;
-            let Some((fo, nft, rt)) = kernel(i, j, hk) else {
-                if is_cross {
-                    cr[k] = PairOut::default();
-                    if ROLL {
-                        rr[k] = [0.0; 3];
-                    }
-                }
-                continue;
-            };
-            let jl = j - lo;
-            sink.force[jl] = sub(sink.force[jl], fo);
-            if ROT {
-                let mut tp = scale(nft, radius[j]);
+    });
+}
+
+/// One part's group of pairs (`pi[k]`, `pj[k]`): its first `n_cross` pairs have i in a
+/// lower part.
+#[derive(Clone, Copy)]
+struct PartPairs<'a> {
+    pi: &'a [u32],
+    pj: &'a [u32],
+    n_cross: usize,
+}
+
+/// A part's grains start the step from their weight m g and no torque.
+fn start_from_gravity(sink: &mut Sink<'_>, mass: &[f64], gravity: V3) {
+    for (fk, m) in sink.force.iter_mut().zip(mass) {
+        *fk = [gravity[0] * m, gravity[1] * m, gravity[2] * m];
+    }
+    sink.torque.fill([0.0; 3]);
+}
+
+/// The paper's law, or it with rolling friction, on the vectorised batches (the same bits
+/// as [`scalar_pairs`]): the cross pairs first, their results for i into `cross`.
+///
+/// # Safety
+/// As [`pair_chunk`], for the part's pairs and sink.
+unsafe fn batched_pairs<const ROLL: bool>(
+    isa: Isa,
+    law: BatchLaw<'_>,
+    c: Columns<'_>,
+    p: PartPairs<'_>,
+    h: &mut [V3],
+    sink: &mut Sink<'_>,
+    cross: CrossOut<'_>,
+) {
+    let nc = p.n_cross;
+    let (hc, hn) = h.split_at_mut(nc);
+    let none = CrossOut {
+        force: &mut [],
+        roll: &mut [],
+    };
+    // SAFETY: the caller's bounds.
+    unsafe {
+        pair_chunk::<true, ROLL>(isa, law, c, &p.pi[..nc], &p.pj[..nc], hc, sink, cross);
+        pair_chunk::<false, ROLL>(isa, law, c, &p.pi[nc..], &p.pj[nc..], hn, sink, none);
+    }
+}
+
+/// The part's pairs one by one with the scalar kernel ([`touching_pair`]), in list order:
+/// −F (and R_j n × F_t − T_r) onto j, +F (and R_i n × F_t + T_r) onto i, or for a cross
+/// pair the results for i into its slot of `cross` (zero for pairs apart).
+///
+/// # Safety
+/// Every pair index below the length of every column of `c` (those of rotation when
+/// `ROT`); every j (and every i past the first `p.n_cross` pairs) in the sink's grains;
+/// `cross` with a slot per cross pair; `h` (when `TANG`) with one per pair.
+unsafe fn scalar_pairs<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
+    law: BatchLaw<'_>,
+    c: Columns<'_>,
+    p: PartPairs<'_>,
+    h: &mut [V3],
+    sink: &mut Sink<'_>,
+    cross: CrossOut<'_>,
+) {
+    let CrossOut {
+        force: cr,
+        roll: rr,
+    } = cross;
+    // Stand-in for the spring of a law without one (never read).
+    let mut h_off = [0.0; 3];
+    for (k, (&i, &j)) in p.pi.iter().zip(p.pj).enumerate() {
+        let hk = if TANG { &mut h[k] } else { &mut h_off };
+        let (i, j) = (i as usize, j as usize);
+        let is_cross = k < p.n_cross;
+        // SAFETY: the caller's bounds on i, j.
+        let touching = unsafe { touching_pair::<ROT, TANG, ROLL, ETA>(law, c, i, j, hk) };
+        let Some((fo, nft, rt)) = touching else {
+            if is_cross {
+                cr[k] = PairOut::default();
                 if ROLL {
-                    tp = sub(tp, rt);
+                    rr[k] = [0.0; 3];
                 }
-                sink.torque[jl] = add(sink.torque[jl], tp);
             }
+            continue;
+        };
+        // SAFETY: the caller's bounds: j in the sink's grains, and i unless a cross pair.
+        unsafe {
+            sink.add_to_j::<ROT, ROLL>(j, (fo, nft, rt), c.radius[j]);
             if is_cross {
                 cr[k] = PairOut {
                     force: fo,
@@ -274,19 +262,70 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
                 if ROLL {
                     rr[k] = rt;
                 }
-                continue;
-            }
-            let il = i - lo;
-            sink.force[il] = add(sink.force[il], fo);
-            if ROT {
-                let mut tp = scale(nft, radius[i]);
-                if ROLL {
-                    tp = add(tp, rt);
-                }
-                sink.torque[il] = add(sink.torque[il], tp);
+            } else {
+                sink.add_to_i::<ROT, ROLL>(i, (fo, nft, rt), c.radius[i]);
             }
         }
-    });
+    }
+}
+
+/// Pair (i, j) by the scalar kernel: `None` when apart (a spring is then dropped), else the
+/// force on i, n × F_t and the rolling torque on i. `ETA`: every pair has `law.eta`;
+/// otherwise the dashpots come from the pair's reduced mass.
+///
+/// # Safety
+/// i, j below the length of every column of `c` (those of rotation when `ROT`).
+#[inline(always)]
+unsafe fn touching_pair<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
+    law: BatchLaw<'_>,
+    c: Columns<'_>,
+    i: usize,
+    j: usize,
+    h: &mut V3,
+) -> Option<(V3, V3, V3)> {
+    // SAFETY: the caller's bounds.
+    let at = |col: &[V3], k: usize| unsafe { *col.get_unchecked(k) };
+    let at1 = |col: &[f64], k: usize| unsafe { *col.get_unchecked(k) };
+    let d = sub(at(c.pos, j), at(c.pos, i));
+    let dist2 = dot(d, d);
+    let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
+    let rs = ri + rj;
+    if dist2 >= rs * rs {
+        if TANG {
+            *h = [0.0; 3]; // the contact opened: its history is dropped
+        }
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let n = scale(d, 1.0 / dist);
+    let mut v_rel = sub(at(c.vel, i), at(c.vel, j));
+    let mut w_rel = [0.0; 3];
+    if ROT {
+        let (wi, wj) = (at(c.omega, i), at(c.omega, j));
+        v_rel = add(v_rel, cross(add(scale(wi, ri), scale(wj, rj)), n));
+        w_rel = sub(wi, wj);
+    }
+    let eta = if ETA {
+        law.eta
+    } else {
+        law.law
+            .eta_for(1.0 / (at1(c.inv_mass, i) + at1(c.inv_mass, j)))
+    };
+    let (r_eff, inv_i_sum) = if ROLL {
+        (ri * rj / rs, at1(c.inv_inertia, i) + at1(c.inv_inertia, j))
+    } else {
+        (0.0, 0.0)
+    };
+    let (ov, dt) = (rs - dist, law.dt);
+    let f = law
+        .law
+        .evaluate::<TANG, ROLL>(n, ov, v_rel, eta, dt, h, w_rel, r_eff, inv_i_sum);
+    let nft = if ROT {
+        cross(n, f.tangential)
+    } else {
+        [0.0; 3]
+    };
+    Some((f.force, nft, f.rolling_torque))
 }
 
 /// One wall contact of a grain of radius `r`, mass `m`, 1/I `inv_i`, velocity `v`, spin
@@ -294,7 +333,7 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn wall_contact<const ROT: bool>(
-    law: &ContactLaw,
+    law: &ResolvedLaw,
     (r, m, inv_i): (f64, f64, f64),
     v: V3,
     w: V3,
@@ -321,7 +360,7 @@ fn wall_contact<const ROT: bool>(
         r_eff: r,
         inv_i_sum,
     };
-    let f = law.evaluate(&c, dt, h);
+    let f = law.evaluate_contact(&c, dt, h);
     let t = if ROT {
         add(tangential_torque(r, n, f.tangential), f.rolling_torque)
     } else {
@@ -543,7 +582,9 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
     assert!(c.mass.len() == len && c.inv_mass.len() == len);
     assert!(!ROT || (t.len() == len && w.len() == len && c.inv_i.len() == len));
     assert!(!HIST || wh.len() == len);
-    let (laws, dt) = (inp.laws, inp.dt);
+    let dt = inp.dt;
+    let floor = ResolvedLaw::new(&inp.laws.floor, dt, None);
+    let cylinder = ResolvedLaw::new(&inp.laws.cylinder, dt, None);
     let r_w = inp.wall.radius_at(inp.t);
     let u_r = inp.wall.radial_speed();
     let present = inp.wall.is_present();
@@ -568,7 +609,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
             escaped |= gap.gap < 0.0;
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
-                &laws.floor,
+                &floor,
                 props,
                 vi,
                 wi,
@@ -590,7 +631,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
             escaped |= gap.gap < 0.0;
             let nw = scale(gap.normal, -1.0);
             let (fw, tw) = wall_contact::<ROT>(
-                &laws.cylinder,
+                &cylinder,
                 props,
                 vi,
                 wi,
@@ -724,7 +765,7 @@ mod tests {
                 let gap = floor_gap(x);
                 let nw = scale(gap.normal, -1.0);
                 let (fw, tw) = wall_contact::<true>(
-                    &laws.floor,
+                    &ResolvedLaw::new(&laws.floor, dt, None),
                     props,
                     g.vel[k],
                     g.omega[k],
@@ -741,7 +782,7 @@ mod tests {
                 let gap = cylinder_gap(r_w, x);
                 let nw = scale(gap.normal, -1.0);
                 let (fw, tw) = wall_contact::<true>(
-                    &laws.cylinder,
+                    &ResolvedLaw::new(&laws.cylinder, dt, None),
                     props,
                     g.vel[k],
                     g.omega[k],

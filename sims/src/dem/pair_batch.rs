@@ -1,17 +1,25 @@
 //! The pair pass of the grain laws with tangential springs, a Coulomb limit and one dashpot
 //! coefficient for every pair (the paper's law; with `ROLL` also the constant rolling
-//! torque of [`PairLaw::evaluate`]) on batches of touching pairs in structure-of-arrays
+//! torque of [`ResolvedLaw::evaluate`]) on batches of touching pairs in structure-of-arrays
 //! form, so that the compiler vectorises the contact arithmetic across pairs; where the
 //! CPU has AVX2 or AVX-512 the same code is compiled for those as well.
 //!
-//! Each lane does the operations of [`PairLaw::evaluate`] in the same order; its two
+//! Each lane does the operations of [`ResolvedLaw::evaluate`] in the same order; its two
 //! conditionals become selects between values that are both computed, which picks the same
 //! bits (no fused multiply–add is ever formed: Rust does not contract), so the results are
 //! bitwise those of the scalar kernel on every CPU (tested below).
 
-use super::contact::pair_law::PairLaw;
-use super::forces::PairOut;
-use super::vec3::{add, dot, scale, sub, V3};
+use super::contact::law::ResolvedLaw;
+use super::vec3::{add, cross, dot, scale, sub, V3};
+
+/// A cross pair's result for its i: the force on i and n × F_t, from which the second pass
+/// forms the torque R_i (n × F_t) on i (the product the first pass forms for j, the same
+/// bits as [`super::contact::tangential_torque`]). Zero for pairs not in contact.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairOut {
+    pub force: V3,
+    pub n_cross_ft: V3,
+}
 
 /// Pairs screened per block, whose touching ones form one batch.
 pub const BATCH: usize = 128;
@@ -80,82 +88,46 @@ impl Default for BatchOut {
     }
 }
 
-/// Lane l of the batch: [`PairLaw::evaluate`]`::<true, ROLL>` without branches.
+/// Lane l of the batch: the pair's normal and relative velocity from its columns, as the
+/// scalar pair pass forms them, then [`ResolvedLaw::evaluate`]`::<true, ROLL>`.
 #[inline(always)]
 fn lane<const ROLL: bool>(
-    law: &PairLaw,
-    (eta_n, eta_t): (f64, f64),
+    law: &ResolvedLaw,
+    eta: (f64, f64),
     dt: f64,
     a: &BatchIn,
     o: &mut BatchOut,
     l: usize,
 ) {
-    let d = [a.d[0][l], a.d[1][l], a.d[2][l]];
+    let col = |c: &[[f64; BATCH]; 3]| [c[0][l], c[1][l], c[2][l]];
     let dist = a.dist2[l].sqrt();
-    let inv = 1.0 / dist;
-    let n = [d[0] * inv, d[1] * inv, d[2] * inv];
-    let ws = [a.ws[0][l], a.ws[1][l], a.ws[2][l]];
+    let n = scale(col(&a.d), 1.0 / dist);
     // v_rel = (v_i − v_j) + (ω_i R_i + ω_j R_j) × n.
-    let c = [
-        ws[1] * n[2] - ws[2] * n[1],
-        ws[2] * n[0] - ws[0] * n[2],
-        ws[0] * n[1] - ws[1] * n[0],
-    ];
-    let v = [a.v[0][l] + c[0], a.v[1][l] + c[1], a.v[2][l] + c[2]];
-    let v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-    let v_t = [v[0] - n[0] * v_n, v[1] - n[1] * v_n, v[2] - n[2] * v_n];
-    let f_n = law.k_n * (a.rs[l] - dist) + eta_n * v_n;
-    let h = [a.h[0][l], a.h[1][l], a.h[2][l]];
-    let old2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
-    let hn = h[0] * n[0] + h[1] * n[1] + h[2] * n[2];
-    let fs = [h[0] - n[0] * hn, h[1] - n[1] * hn, h[2] - n[2] * hn];
-    let new2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
-    // Keep |F_s| through the rotation (× 1 is exact when there is nothing to rotate).
-    let keep = if new2 > 0.0 {
-        (old2 / new2).sqrt()
+    let v_rel = add(col(&a.v), cross(col(&a.ws), n));
+    let mut h = col(&a.h);
+    let (w_rel, r_eff, inv_i) = if ROLL {
+        (col(&a.w), a.r_eff[l], a.inv_i[l])
     } else {
-        1.0
+        ([0.0; 3], 0.0, 0.0)
     };
-    let ks = law.k_s_dt;
-    let fs = [
-        fs[0] * keep - v_t[0] * ks,
-        fs[1] * keep - v_t[1] * ks,
-        fs[2] * keep - v_t[2] * ks,
-    ];
-    let ft = [
-        fs[0] - v_t[0] * eta_t,
-        fs[1] - v_t[1] * eta_t,
-        fs[2] - v_t[2] * eta_t,
-    ];
-    // coulomb_cap(|F_t|, μ, F_n), then the sliding rule of PairLaw::evaluate.
-    let f_t = (ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]).sqrt();
-    let limit = law.mu * f_n.max(0.0);
-    let cap = if f_t > limit { limit / f_t } else { 1.0 };
-    let slide = cap < 1.0;
-    let mut ftc = ft;
-    let mut fsc = fs;
+    let f = law.evaluate::<true, ROLL>(
+        n,
+        a.rs[l] - dist,
+        v_rel,
+        eta,
+        dt,
+        &mut h,
+        w_rel,
+        r_eff,
+        inv_i,
+    );
+    let nft = cross(n, f.tangential);
     for k in 0..3 {
-        let capped = ft[k] * cap;
-        ftc[k] = if slide { capped } else { ft[k] };
-        fsc[k] = if slide { capped } else { fs[k] };
-    }
-    for k in 0..3 {
-        o.f[k][l] = n[k] * -f_n + ftc[k];
-        o.h[k][l] = fsc[k];
-    }
-    o.nft[0][l] = n[1] * ftc[2] - n[2] * ftc[1];
-    o.nft[1][l] = n[2] * ftc[0] - n[0] * ftc[2];
-    o.nft[2][l] = n[0] * ftc[1] - n[1] * ftc[0];
-    if ROLL {
-        // PairLaw::evaluate's rolling torque, its `w2 > 0` test a select: with ω_rel = 0
-        // the quotient below is NaN (0/0) and is not picked.
-        let w = [a.w[0][l], a.w[1][l], a.w[2][l]];
-        let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-        let wn = w2.sqrt();
-        let m = (law.mu_r * a.r_eff[l] * f_n.max(0.0)).min(wn / (dt * a.inv_i[l]));
-        let s = -m / wn;
-        for (rt, wk) in o.rt.iter_mut().zip(w) {
-            rt[l] = if w2 > 0.0 { wk * s } else { 0.0 };
+        o.f[k][l] = f.force[k];
+        o.h[k][l] = h[k];
+        o.nft[k][l] = nft[k];
+        if ROLL {
+            o.rt[k][l] = f.rolling_torque[k];
         }
     }
 }
@@ -163,7 +135,7 @@ fn lane<const ROLL: bool>(
 /// The constants of a batch: the resolved law, its (η_n, η_t) and the time step.
 #[derive(Clone, Copy)]
 pub struct BatchLaw<'a> {
-    pub law: &'a PairLaw,
+    pub law: &'a ResolvedLaw,
     pub eta: (f64, f64),
     pub dt: f64,
 }
@@ -248,13 +220,15 @@ pub fn evaluate_batch<const ROLL: bool>(
     }
 }
 
-/// Columns the batched pair pass reads.
+/// Columns the pair pass reads.
 #[derive(Clone, Copy)]
 pub struct Columns<'a> {
     pub pos: &'a [V3],
     pub vel: &'a [V3],
     pub omega: &'a [V3],
     pub radius: &'a [f64],
+    /// 1/m (the scalar pass, for dashpots from each pair's reduced mass).
+    pub inv_mass: &'a [f64],
     /// 1/I (read with `ROLL` only).
     pub inv_inertia: &'a [f64],
 }
@@ -266,6 +240,66 @@ pub struct Sink<'a> {
     pub lo: usize,
     pub force: &'a mut [V3],
     pub torque: &'a mut [V3],
+}
+
+impl Sink<'_> {
+    /// Grain j's share of pair (i, j): −F, and with `ROT` the torque R_j (n × F_t), less the
+    /// rolling torque with `ROLL`.
+    ///
+    /// # Safety
+    /// `j − self.lo` below the sink's length.
+    #[inline(always)]
+    pub unsafe fn add_to_j<const ROT: bool, const ROLL: bool>(
+        &mut self,
+        j: usize,
+        (f, nft, rt): (V3, V3, V3),
+        r_j: f64,
+    ) {
+        let jl = j - self.lo;
+        debug_assert!(jl < self.force.len());
+        // SAFETY: the caller's bound (force and torque have one length).
+        unsafe {
+            let fj = self.force.get_unchecked_mut(jl);
+            *fj = sub(*fj, f);
+            if ROT {
+                let tj = self.torque.get_unchecked_mut(jl);
+                let mut tp = scale(nft, r_j);
+                if ROLL {
+                    tp = sub(tp, rt);
+                }
+                *tj = add(*tj, tp);
+            }
+        }
+    }
+
+    /// Grain i's share of pair (i, j): +F, and with `ROT` the torque R_i (n × F_t), plus the
+    /// rolling torque with `ROLL`.
+    ///
+    /// # Safety
+    /// `i − self.lo` below the sink's length.
+    #[inline(always)]
+    pub unsafe fn add_to_i<const ROT: bool, const ROLL: bool>(
+        &mut self,
+        i: usize,
+        (f, nft, rt): (V3, V3, V3),
+        r_i: f64,
+    ) {
+        let il = i - self.lo;
+        debug_assert!(il < self.force.len());
+        // SAFETY: the caller's bound (force and torque have one length).
+        unsafe {
+            let fi = self.force.get_unchecked_mut(il);
+            *fi = add(*fi, f);
+            if ROT {
+                let ti = self.torque.get_unchecked_mut(il);
+                let mut tp = scale(nft, r_i);
+                if ROLL {
+                    tp = add(tp, rt);
+                }
+                *ti = add(*ti, tp);
+            }
+        }
+    }
 }
 
 /// Where a cross pair's results for its i go: `force[k]` (the force on i and n × F_t) and,
@@ -344,7 +378,6 @@ unsafe fn pair_chunk_in<const CROSS: bool, const ROLL: bool>(
     assert!(!CROSS || cross.len() >= pi.len());
     assert!(!(CROSS && ROLL) || cross_roll.len() >= pi.len());
     assert_eq!(sink.force.len(), sink.torque.len());
-    let lo = sink.lo;
     // SAFETY: the caller's bound on the pair indices.
     let at = |col: &[V3], k: u32| unsafe { *col.get_unchecked(k as usize) };
     let at1 = |col: &[f64], k: u32| unsafe { *col.get_unchecked(k as usize) };
@@ -416,16 +449,8 @@ unsafe fn pair_chunk_in<const CROSS: bool, const ROLL: bool>(
             // sink's length, and base + k below cross's (the caller's bounds).
             unsafe {
                 let (i, j) = (*pi.get_unchecked(k), *pj.get_unchecked(k));
-                let jl = j as usize - lo;
-                debug_assert!(jl < sink.force.len());
-                let fj = sink.force.get_unchecked_mut(jl);
-                *fj = sub(*fj, f);
-                let tj = sink.torque.get_unchecked_mut(jl);
-                let mut tp = scale(nft, at1(c.radius, j));
-                if ROLL {
-                    tp = sub(tp, rt);
-                }
-                *tj = add(*tj, tp);
+                let (i, j) = (i as usize, j as usize);
+                sink.add_to_j::<true, ROLL>(j, (f, nft, rt), at1(c.radius, j as u32));
                 if CROSS {
                     *cross.get_unchecked_mut(base + k) = PairOut {
                         force: f,
@@ -435,16 +460,7 @@ unsafe fn pair_chunk_in<const CROSS: bool, const ROLL: bool>(
                         *cross_roll.get_unchecked_mut(base + k) = rt;
                     }
                 } else {
-                    let il = i as usize - lo;
-                    debug_assert!(il < sink.force.len());
-                    let fi = sink.force.get_unchecked_mut(il);
-                    *fi = add(*fi, f);
-                    let ti = sink.torque.get_unchecked_mut(il);
-                    let mut tp = scale(nft, at1(c.radius, i));
-                    if ROLL {
-                        tp = add(tp, rt);
-                    }
-                    *ti = add(*ti, tp);
+                    sink.add_to_i::<true, ROLL>(i, (f, nft, rt), at1(c.radius, i as u32));
                 }
                 *hb.get_unchecked_mut(k) = [b.h[0][l], b.h[1][l], b.h[2][l]];
             }
@@ -460,7 +476,7 @@ mod tests {
 
     use crate::dem::rng::lcg_symmetric as rng;
 
-    /// Every vector width gives, lane by lane, the bits of the scalar `PairLaw::evaluate`
+    /// Every vector width gives, lane by lane, the bits of the scalar `ResolvedLaw::evaluate`
     /// (itself tested against `ContactLaw::evaluate`), in stick, slip, fresh contacts
     /// (zero spring) and tension (F_n < 0); with rolling friction also for ω_rel = 0, a
     /// torque at μ_r R F_n and one at the no-reversal limit ω_rel/(dt Σ1/I).
@@ -473,7 +489,7 @@ mod tests {
     fn check_lanes<const ROLL: bool>(model: RollingModel) {
         let law = crate::dem::contact::test_paper_law(model);
         let (dt, m_eff) = (1.6e-7, 2.27e-8);
-        let p = PairLaw::new(&law, dt, Some(m_eff));
+        let p = ResolvedLaw::new(&law, dt, Some(m_eff));
         assert_eq!(p.rolling, ROLL);
         let eta = p.eta.unwrap();
         let bl = BatchLaw { law: &p, eta, dt };

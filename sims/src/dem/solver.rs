@@ -17,11 +17,12 @@
 //! end of the step stays readable): a step is then two parallel passes, not three.
 
 use super::chunks::Chunks;
-use super::contact::pair_law::PairLaw;
+use super::contact::law::ResolvedLaw;
 use super::forces::{
-    chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, PairOut, WallStats,
+    chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, WallStats,
 };
 use super::grains::Grains;
+use super::pair_batch::PairOut;
 use super::pairs::PairList;
 use super::vec3::{dot, norm2, sub, V3};
 use super::verlet::{open_chunk, Ended};
@@ -56,7 +57,7 @@ pub struct Solver {
     cross_roll: Vec<V3>,
     pub laws: Laws,
     /// `laws.grain` resolved for the pair loop.
-    pair_law: PairLaw,
+    pair_law: ResolvedLaw,
     pub wall: Cylinder,
     /// Gravitational acceleration [m/s²] (default (0, 0, −g); tilted for incline tests).
     pub gravity: V3,
@@ -104,7 +105,7 @@ impl Solver {
             next_d2: None,
             cross: Vec::new(),
             cross_roll: Vec::new(),
-            pair_law: PairLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
+            pair_law: ResolvedLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
             laws,
             wall,
             gravity,

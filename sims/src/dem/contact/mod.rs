@@ -1,15 +1,17 @@
-//! The contact law: a composition of closed enums (normal, damping, tangential, rolling),
-//! matched inside the pair loop. The same [`ContactLaw`] type serves grain–grain,
-//! grain–floor and grain–cylinder contacts; each contact kind has its own parameters.
+//! The contact law: a composition of closed enums (normal, damping, tangential, rolling) as
+//! a scene sets it up, one [`ContactLaw`] per contact kind (grain–grain, grain–floor,
+//! grain–cylinder), each with its own parameters. The arithmetic is written once, in
+//! [`law::ResolvedLaw::evaluate`]; the formulas it uses are in [`linear`].
 //!
 //! Conventions: `n` is the unit vector from grain i to the other body j (a wall: from the
 //! grain centre towards the wall), `overlap` δ = R_i + R_j − |x_j − x_i| > 0 in contact, and
 //! `v_rel` is the velocity of i's contact point relative to j's. Forces are those on i.
 
+pub mod law;
 pub mod linear;
-pub mod pair_law;
 
-use super::vec3::{add, cross, dot, norm2, scale, sub, V3};
+use super::vec3::{cross, scale, V3};
+use law::ResolvedLaw;
 
 /// Normal force model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,62 +117,11 @@ impl ContactLaw {
     }
 
     /// Evaluate the law for one touching contact (`overlap` > 0), updating the tangential
-    /// spring `history` (force on i, rotated into the current tangent plane) in place.
-    /// Inlined into the pair and wall loops so the enum matches fold into the loop.
-    #[inline(always)]
+    /// spring `history` (force on i, rotated into the current tangent plane) in place: the
+    /// law resolved for this contact and evaluated by [`ResolvedLaw::evaluate`], the one
+    /// definition of the law. The force loops resolve their laws once instead.
     pub fn evaluate(&self, c: &ContactKinematics, dt: f64, history: &mut V3) -> ContactForce {
-        let v_n = dot(c.v_rel, c.n);
-        let v_t = sub(c.v_rel, scale(c.n, v_n));
-        // Normal: spring plus dashpot, both pushing i away from j (−n).
-        let f_spring = match self.normal {
-            NormalModel::Linear { k_n } => linear::linear_normal_force(k_n, c.overlap),
-        };
-        let (eta_n, eta_t) = match self.damping {
-            DampingModel::None => (0.0, 0.0),
-            DampingModel::Viscous {
-                beta_n,
-                tangential_fraction,
-            } => {
-                let eta = linear::dashpot_coefficient(beta_n, c.m_eff, self.k_n());
-                (eta, tangential_fraction * eta)
-            }
-        };
-        let f_n = f_spring + eta_n * v_n;
-        let mut out = ContactForce {
-            force: scale(c.n, -f_n),
-            ..Default::default()
-        };
-        if let TangentialModel::LinearHistory { k_s, mu } = self.tangential {
-            // Rotate the stored spring into the new tangent plane, keep |F_s|.
-            let old2 = norm2(*history);
-            let mut fs = sub(*history, scale(c.n, dot(*history, c.n)));
-            let new2 = norm2(fs);
-            if new2 > 0.0 {
-                fs = scale(fs, (old2 / new2).sqrt());
-            }
-            fs = sub(fs, scale(v_t, k_s * dt));
-            let mut ft = sub(fs, scale(v_t, eta_t));
-            let cap = linear::coulomb_cap(norm2(ft).sqrt(), mu, f_n);
-            if cap < 1.0 {
-                // Sliding: the total tangential force sits on the Coulomb cone and the
-                // spring keeps exactly that force (LAMMPS gran/hooke/history convention).
-                ft = scale(ft, cap);
-                fs = ft;
-            }
-            *history = fs;
-            out.force = add(out.force, ft);
-            out.tangential = ft;
-        }
-        if let RollingModel::ConstantTorque { mu_r } = self.rolling {
-            let w2 = norm2(c.w_rel);
-            if w2 > 0.0 {
-                let w = w2.sqrt();
-                // Limit: the torque may at most stop ω_rel in this step (no reversal).
-                let m = (mu_r * c.r_eff * f_n.max(0.0)).min(w / (dt * c.inv_i_sum));
-                out.rolling_torque = scale(c.w_rel, -m / w);
-            }
-        }
-        out
+        ResolvedLaw::new(self, dt, None).evaluate_contact(c, dt, history)
     }
 }
 
