@@ -166,8 +166,15 @@ fn talus_and_lammps_agree_on_a_small_column() {
     let free = "effects.rotational_resistance={model=\"off\"}".to_string();
     let decay = "effects.rotational_resistance={model=\"angular_velocity_decay\",rate_per_s=3e4}"
         .to_string();
+    let sds = "effects.rotational_resistance={model=\"rolling_spring_dashpot\",coefficient=0.1}"
+        .to_string();
     let (free_export, decay_export) = (root.join("export-free"), root.join("export-decay"));
-    for (set, dir) in [(&free, &free_export), (&decay, &decay_export)] {
+    let sds_export = root.join("export-sds");
+    for (set, dir) in [
+        (&free, &free_export),
+        (&decay, &decay_export),
+        (&sds, &sds_export),
+    ] {
         talus(
             &[
                 "export",
@@ -193,16 +200,19 @@ fn talus_and_lammps_agree_on_a_small_column() {
     // tangential force by a fraction of its own increment k_t v_t dt, so the trajectories
     // part by a small fraction of the motion: 2 % of the largest displacement (measured:
     // 0.1–0.4 %), and so with the angular-velocity decay, which both apply as ω ← e^(−γ dt) ω
-    // at the end of each step (LAMMPS through omega_decay.py). With rolling friction the models themselves differ at rest (LAMMPS's SDS
-    // spring against talus's torque that stops a rotation in one step, in.talus): the
-    // difference is then of the order of the rotation-driven part of the motion, bounded at
-    // 15 % (measured: 4–7 %). Plus a millionth of d absolutely, for grains that barely move.
+    // at the end of each step (LAMMPS through omega_decay.py), and so with the rolling
+    // spring–dashpot, the model LAMMPS's `rolling sds` is. With rolling friction the models
+    // themselves differ at rest (LAMMPS's SDS spring against talus's torque that stops a
+    // rotation in one step, in.talus): the difference is then of the order of the
+    // rotation-driven part of the motion, bounded at 15 % (measured: 4–7 %). Plus a millionth
+    // of d absolutely, for grains that barely move.
     let scene: DemScene = load_file(Path::new(SCENE), std::slice::from_ref(&source)).unwrap();
     let d = scene.material.diameter_m;
     for (sets, dir, share) in [
         (vec![source.clone()], &export, 0.15),
         (vec![source.clone(), free.clone()], &free_export, 0.02),
         (vec![source.clone(), decay.clone()], &decay_export, 0.02),
+        (vec![source.clone(), sds.clone()], &sds_export, 0.02),
     ] {
         for &(step, diff, moved) in &first_contacts(&exe, &sets, dir, &root.join("early")) {
             assert!(

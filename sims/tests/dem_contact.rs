@@ -160,6 +160,48 @@ fn incline_slides_iff_tan_theta_exceeds_mu() {
     }
 }
 
+/// 2° and 6° above tan θ = μ_r a sphere with the rolling resistance `rr` (whose torque is
+/// μ_r R F_n while it rolls) rolls without slip at a = (5/7) g (sin θ − μ_r cos θ):
+/// translation m a = m g sin θ − F, rotation (2/5) m R a = F − μ_r N.
+fn rolls_without_slip_above_its_angle(rr: &str, mu_r: f64) {
+    let crit = f64::atan(mu_r).to_degrees();
+    for th in [crit + 2.0, crit + 6.0] {
+        let (_, v, t, _) = incline_with(th, rr, 0.02, 0.02);
+        let r = th.to_radians();
+        let expect = 5.0 / 7.0 * 9.81 * (r.sin() - mu_r * r.cos()) * t;
+        assert!(
+            (v / expect - 1.0).abs() < 0.02,
+            "θ = {th}: v = {v}, expected {expect}"
+        );
+    }
+}
+
+/// The rolling spring–dashpot (Ai et al. 2011, model C; LAMMPS `rolling sds`) holds a sphere
+/// on a slope below tan θ = μ_r for good: once its spring has taken the torque F R the sphere
+/// stands still (where rolling friction creeps at (5/2) g sin θ Δt, the test below). Above
+/// the angle the spring slips at μ_r R F_n, the torque of rolling friction, so the sphere
+/// rolls without slip at the same a = (5/7) g (sin θ − μ_r cos θ).
+#[test]
+fn rolling_spring_dashpot_holds_a_sphere_below_its_angle_and_rolls_it_above() {
+    let mu_r = 0.1;
+    let rr = format!("{{ model = \"rolling_spring_dashpot\", coefficient = {mu_r} }}");
+    let crit = f64::atan(mu_r).to_degrees();
+    let th = crit - 1.5;
+    let (x1, _, _, dt) = incline_with(th, &rr, 0.02, 0.01);
+    let (x2, v2, _, _) = incline_with(th, &rr, 0.02, 0.02);
+    let creep = 2.5 * 9.81 * th.to_radians().sin() * dt;
+    assert!(
+        v2.abs() < 1e-3 * creep,
+        "θ = {th}: v = {v2:e} (creep of rolling friction {creep:e})"
+    );
+    assert!(
+        (x2 - x1).abs() < 1e-3 * creep * 0.01,
+        "moved {:e} m in 0.01 s",
+        x2 - x1
+    );
+    rolls_without_slip_above_its_angle(&rr, mu_r);
+}
+
 /// The rolling-friction alternative (a torque μ_r R F_n against ω at each contact, limited
 /// so that it cannot reverse ω within a step). Above tan θ = μ_r a sphere rolls without slip
 /// at a = (5/7) g (sin θ − μ_r cos θ) (translation m a = m g sin θ − F, rotation
@@ -187,15 +229,7 @@ fn rolling_friction_rolls_a_sphere_above_its_angle_and_nearly_holds_it_below() {
     }
     // Steady: twice the time, twice the distance.
     assert!((creep[1].0 / creep[0].0 - creep[1].1 / creep[0].1).abs() < 0.02);
-    for th in [crit + 2.0, crit + 6.0] {
-        let (_, v, t, _) = incline_with(th, &rr, 0.02, 0.02);
-        let r = th.to_radians();
-        let expect = 5.0 / 7.0 * 9.81 * (r.sin() - mu_r * r.cos()) * t;
-        assert!(
-            (v / expect - 1.0).abs() < 0.02,
-            "θ = {th}: v = {v}, expected {expect}"
-        );
-    }
+    rolls_without_slip_above_its_angle(&rr, mu_r);
 }
 
 /// The §2.2.2 rotational resistance (ω ← f ω after every step) is viscous, not static: a

@@ -44,6 +44,9 @@ pub enum Model {
     /// `rolling_friction` with `decay_rate_per_s`: the rate γ [1/s] of the decay on top of
     /// the base scene's rolling friction, whose μ_r stays fixed.
     RollingFrictionDecay,
+    /// `rolling_spring_dashpot` (its stiffness and damping at their defaults): the
+    /// coefficient μ_r [-].
+    RollingSpringDashpot,
 }
 
 impl Model {
@@ -64,6 +67,11 @@ impl Model {
                 coefficient: mu_r,
                 decay_rate_per_s: Some(p),
             },
+            Model::RollingSpringDashpot => RotationalResistance::RollingSpringDashpot {
+                coefficient: p,
+                stiffness_ratio: 1.0,
+                damping_ratio: 1.0,
+            },
         }
     }
 
@@ -72,13 +80,14 @@ impl Model {
             Model::AngularVelocityDecay => "angular_velocity_decay",
             Model::RollingFriction => "rolling_friction",
             Model::RollingFrictionDecay => "rolling_friction_decay",
+            Model::RollingSpringDashpot => "rolling_spring_dashpot",
         }
     }
 
     fn parameter_desc(self) -> &'static str {
         match self {
             Model::AngularVelocityDecay | Model::RollingFrictionDecay => "γ [1/s]",
-            Model::RollingFriction => "μ_r",
+            Model::RollingFriction | Model::RollingSpringDashpot => "μ_r",
         }
     }
 
@@ -86,7 +95,7 @@ impl Model {
     fn range(self) -> (f64, f64) {
         match self {
             Model::AngularVelocityDecay | Model::RollingFrictionDecay => (1e2, 1e6),
-            Model::RollingFriction => (0.02, 0.5),
+            Model::RollingFriction | Model::RollingSpringDashpot => (0.02, 0.5),
         }
     }
 }

@@ -14,7 +14,7 @@
 //! also integrates); an effect that is off costs no branch and no memory in the loops.
 
 use super::contact::law::ResolvedLaw;
-use super::contact::{tangential_torque, ContactKinematics, ContactLaw};
+use super::contact::{tangential_torque, ContactKinematics, ContactLaw, RollingModel};
 use super::grains::Grains;
 use super::pair_batch::{pair_chunk, BatchLaw, Columns, CrossOut, Isa, PairOut, Sink};
 use super::pairs::PairList;
@@ -31,6 +31,16 @@ pub struct Laws {
     pub grain: ContactLaw,
     pub floor: ContactLaw,
     pub cylinder: ContactLaw,
+}
+
+impl Laws {
+    /// Whether a contact kind has the rolling spring–dashpot (then rolling displacements
+    /// are kept per pair and per wall contact).
+    pub fn rolling_springs(&self) -> bool {
+        [self.grain, self.floor, self.cylinder]
+            .iter()
+            .any(|c| matches!(c.rolling, RollingModel::SpringDashpot { .. }))
+    }
 }
 
 /// What the gather observed at the walls.
@@ -74,7 +84,13 @@ pub fn chunks_or_empty<T: Send>(
 /// [`gather`] to add. `history[k]` is pair k's tangential spring (read and updated when
 /// `TANG`).
 #[allow(clippy::too_many_arguments)]
-pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
+pub fn pair_pass<
+    const ROT: bool,
+    const TANG: bool,
+    const ROLL: bool,
+    const ETA: bool,
+    const SPRING: bool,
+>(
     g: &mut Grains,
     pairs: &mut PairList,
     cross_out: &mut Vec<PairOut>,
@@ -97,7 +113,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             "tangential springs missing"
         );
     }
-    let (lay, hist) = pairs.layout_mut();
+    if SPRING {
+        assert_eq!(pairs.rolling.len(), pairs.len(), "rolling springs missing");
+    }
+    let (lay, hist, roll_hist) = pairs.layout_mut();
     let n_cross = lay.cross_base.last().copied().unwrap_or(0) as usize;
     cross_out.resize(n_cross, PairOut::default());
     cross_roll.resize(if ROLL { n_cross } else { 0 }, [0.0; 3]);
@@ -122,10 +141,11 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
     };
     let mass = &mass[..];
     let (law, eta) = (*law, law.eta.unwrap_or((0.0, 0.0)));
-    let batched = ROT && TANG && ETA;
+    let batched = ROT && TANG && ETA && !SPRING;
     let isa = Isa::detect();
     let (force, torque) = (Disjoint::new(force), Disjoint::new(torque));
     let hist = Disjoint::new(if TANG { hist } else { &mut [] });
+    let roll_hist = Disjoint::new(if SPRING { roll_hist } else { &mut [] });
     let (cross_d, roll_d) = (Disjoint::new(cross_out), Disjoint::new(cross_roll));
     (0..lay.bounds.len() - 1).into_par_iter().for_each(|q| {
         let (lo, hi) = (lay.bounds[q] as usize, lay.bounds[q + 1] as usize);
@@ -134,9 +154,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
         // SAFETY: part q takes its own grains, its group of pairs and its group's cross
         // slots: disjoint from every other part's (the PairList invariant).
         let (f, t) = unsafe { (force.range(lo, hi), torque.range(lo, hi)) };
-        let (h, cr, rr) = unsafe {
+        let (h, hr, cr, rr) = unsafe {
             (
                 hist.range(glo, ghi),
+                roll_hist.range(glo, ghi),
                 cross_d.range(clo, chi),
                 roll_d.range(clo, chi),
             )
@@ -164,7 +185,10 @@ pub fn pair_pass<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA:
             if batched {
                 batched_pairs::<ROLL>(isa, law, cols, part, h, &mut sink, cross);
             } else {
-                scalar_pairs::<ROT, TANG, ROLL, ETA>(law, cols, part, h, &mut sink, cross);
+                let springs = (h, hr);
+                scalar_pairs::<ROT, TANG, ROLL, ETA, SPRING>(
+                    law, cols, part, springs, &mut sink, cross,
+                );
             }
         }
     });
@@ -221,12 +245,19 @@ unsafe fn batched_pairs<const ROLL: bool>(
 /// # Safety
 /// Every pair index below the length of every column of `c` (those of rotation when
 /// `ROT`); every j (and every i past the first `p.n_cross` pairs) in the sink's grains;
-/// `cross` with a slot per cross pair; `h` (when `TANG`) with one per pair.
-unsafe fn scalar_pairs<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
+/// `cross` with a slot per cross pair; the tangential springs (when `TANG`) and rolling
+/// displacements (when `SPRING`) with one per pair.
+unsafe fn scalar_pairs<
+    const ROT: bool,
+    const TANG: bool,
+    const ROLL: bool,
+    const ETA: bool,
+    const SPRING: bool,
+>(
     law: BatchLaw<'_>,
     c: Columns<'_>,
     p: PartPairs<'_>,
-    h: &mut [V3],
+    (h, hr): (&mut [V3], &mut [V3]),
     sink: &mut Sink<'_>,
     cross: CrossOut<'_>,
 ) {
@@ -234,14 +265,16 @@ unsafe fn scalar_pairs<const ROT: bool, const TANG: bool, const ROLL: bool, cons
         force: cr,
         roll: rr,
     } = cross;
-    // Stand-in for the spring of a law without one (never read).
-    let mut h_off = [0.0; 3];
+    // Stand-ins for the springs of a law without them (never read).
+    let (mut h_off, mut hr_off) = ([0.0; 3], [0.0; 3]);
     for (k, (&i, &j)) in p.pi.iter().zip(p.pj).enumerate() {
         let hk = if TANG { &mut h[k] } else { &mut h_off };
+        let hrk = if SPRING { &mut hr[k] } else { &mut hr_off };
         let (i, j) = (i as usize, j as usize);
         let is_cross = k < p.n_cross;
         // SAFETY: the caller's bounds on i, j.
-        let touching = unsafe { touching_pair::<ROT, TANG, ROLL, ETA>(law, c, i, j, hk) };
+        let touching =
+            unsafe { touching_pair::<ROT, TANG, ROLL, ETA, SPRING>(law, c, i, j, (hk, hrk)) };
         let Some((fo, nft, rt)) = touching else {
             if is_cross {
                 cr[k] = PairOut::default();
@@ -276,12 +309,18 @@ unsafe fn scalar_pairs<const ROT: bool, const TANG: bool, const ROLL: bool, cons
 /// # Safety
 /// i, j below the length of every column of `c` (those of rotation when `ROT`).
 #[inline(always)]
-unsafe fn touching_pair<const ROT: bool, const TANG: bool, const ROLL: bool, const ETA: bool>(
+unsafe fn touching_pair<
+    const ROT: bool,
+    const TANG: bool,
+    const ROLL: bool,
+    const ETA: bool,
+    const SPRING: bool,
+>(
     law: BatchLaw<'_>,
     c: Columns<'_>,
     i: usize,
     j: usize,
-    h: &mut V3,
+    (h, hr): (&mut V3, &mut V3),
 ) -> Option<(V3, V3, V3)> {
     // SAFETY: the caller's bounds.
     let at = |col: &[V3], k: usize| unsafe { *col.get_unchecked(k) };
@@ -291,8 +330,12 @@ unsafe fn touching_pair<const ROT: bool, const TANG: bool, const ROLL: bool, con
     let (ri, rj) = (at1(c.radius, i), at1(c.radius, j));
     let rs = ri + rj;
     if dist2 >= rs * rs {
+        // The contact opened: its history is dropped.
         if TANG {
-            *h = [0.0; 3]; // the contact opened: its history is dropped
+            *h = [0.0; 3];
+        }
+        if SPRING {
+            *hr = [0.0; 3];
         }
         return None;
     }
@@ -319,7 +362,7 @@ unsafe fn touching_pair<const ROT: bool, const TANG: bool, const ROLL: bool, con
     let (ov, dt) = (rs - dist, law.dt);
     let f = law
         .law
-        .evaluate::<TANG, ROLL>(n, ov, v_rel, eta, dt, h, w_rel, r_eff, inv_i_sum);
+        .evaluate::<TANG, ROLL, SPRING>(n, ov, v_rel, eta, dt, h, hr, w_rel, r_eff, inv_i_sum);
     let nft = if ROT {
         cross(n, f.tangential)
     } else {
@@ -341,7 +384,7 @@ fn wall_contact<const ROT: bool>(
     overlap: f64,
     v_w: V3,
     dt: f64,
-    h: &mut V3,
+    (h, roll): (&mut V3, &mut V3),
 ) -> (V3, V3) {
     let mut v_rel = sub(v, v_w);
     let mut w_rel = [0.0; 3];
@@ -360,7 +403,7 @@ fn wall_contact<const ROT: bool>(
         r_eff: r,
         inv_i_sum,
     };
-    let f = law.evaluate_contact(&c, dt, h);
+    let f = law.evaluate_contact(&c, dt, h, roll);
     let t = if ROT {
         add(tangential_torque(r, n, f.tangential), f.rolling_torque)
     } else {
@@ -436,11 +479,12 @@ impl Opened {
 /// (sized by [`Opened::fit`]), the next step's opening half kick and drift ([`open_chunk`]).
 /// Returns the wall statistics and (`KICK`) the next step's largest squared displacement
 /// since the pair list was built (else 0). `wall_hist[i]` holds grain i's floor and
-/// cylinder tangential springs (empty unless `HIST`).
+/// cylinder tangential springs (empty unless `HIST`), `wall_roll[i]` its rolling
+/// displacements (empty unless the rolling spring–dashpot is on).
 pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: bool>(
     g: &mut Grains,
     inp: &GatherInput<'_>,
-    wall_hist: &mut [[V3; 2]],
+    (wall_hist, wall_roll): (&mut [[V3; 2]], &mut [[V3; 2]]),
     next: &mut Opened,
 ) -> (WallStats, f64) {
     let n = g.len();
@@ -473,7 +517,13 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
     let (bounds, out_start, out_buf, out_i) = (p.bounds(), p.out_start(), p.out_buf(), p.out_i());
     let (force, vel) = (Disjoint::new(force), Disjoint::new(vel));
     let (torque, omega) = (Disjoint::new(torque), Disjoint::new(omega));
+    let spring = !wall_roll.is_empty();
+    assert!(
+        !spring || (ROT && wall_roll.len() == n),
+        "rolling springs missing"
+    );
     let wall_hist = Disjoint::new(wall_hist);
+    let wall_roll = Disjoint::new(wall_roll);
     // The next state's columns, absent (never touched) unless KICK.
     let nx = Disjoint::new(if KICK { &mut next.pos[..] } else { &mut [] });
     let nv = Disjoint::new(if KICK { &mut next.vel[..] } else { &mut [] });
@@ -489,7 +539,7 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                     vel.range(lo, hi),
                     torque.range(lo, hi),
                     omega.range(lo, hi),
-                    wall_hist.range(lo, hi),
+                    (wall_hist.range(lo, hi), wall_roll.range(lo, hi)),
                     nx.range(lo, hi),
                     nv.range(lo, hi),
                     nw.range(lo, hi),
@@ -518,9 +568,19 @@ pub fn gather<const ROT: bool, const HIST: bool, const ROLL: bool, const KICK: b
                 }
             }
             // Dispatched per part: no per-grain test of an effect that is off.
-            let s = match inp.kick.local_damping {
-                None => gather_chunk::<ROT, HIST, KICK, false>(inp, cols, f, v, t, w, wh),
-                Some(_) => gather_chunk::<ROT, HIST, KICK, true>(inp, cols, f, v, t, w, wh),
+            let s = match (inp.kick.local_damping.is_some(), spring) {
+                (false, false) => {
+                    gather_chunk::<ROT, HIST, KICK, false, false>(inp, cols, f, v, t, w, wh)
+                }
+                (true, false) => {
+                    gather_chunk::<ROT, HIST, KICK, true, false>(inp, cols, f, v, t, w, wh)
+                }
+                (false, true) => {
+                    gather_chunk::<ROT, HIST, KICK, false, true>(inp, cols, f, v, t, w, wh)
+                }
+                (true, true) => {
+                    gather_chunk::<ROT, HIST, KICK, true, true>(inp, cols, f, v, t, w, wh)
+                }
             };
             if let Some(fac) = omega_factor {
                 for wk in w.iter_mut().flatten() {
@@ -562,19 +622,26 @@ struct ChunkCols<'a> {
 }
 
 /// Walls, local damping (`DAMP`) and kick for one part's grains: `f`, `v` (and `t`, `w` when
-/// `ROT`, `wh` when `HIST`) are that part's columns, `f` and `t` holding the grains' pair
+/// `ROT`; `wh`, the wall springs, when `HIST`, and the wall rolling displacements when
+/// `SPRING`) are that part's columns, `f` and `t` holding the grains' pair
 /// sums. The damping reads the velocities the forces were evaluated at (the half step, as
 /// LAMMPS's `post_force` does), and the damped force is the one kept for the next step's
 /// opening half kick.
 #[allow(clippy::too_many_arguments)]
-fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP: bool>(
+fn gather_chunk<
+    const ROT: bool,
+    const HIST: bool,
+    const KICK: bool,
+    const DAMP: bool,
+    const SPRING: bool,
+>(
     inp: &GatherInput<'_>,
     c: ChunkCols<'_>,
     f: &mut [V3],
     v: &mut [V3],
     t: &mut [V3],
     w: &mut [V3],
-    wh: &mut [[V3; 2]],
+    (wh, wr): (&mut [[V3; 2]], &mut [[V3; 2]]),
 ) -> WallStats {
     let len = f.len();
     // Equal lengths up front let the compiler drop the bounds checks in the loop.
@@ -582,6 +649,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
     assert!(c.mass.len() == len && c.inv_mass.len() == len);
     assert!(!ROT || (t.len() == len && w.len() == len && c.inv_i.len() == len));
     assert!(!HIST || wh.len() == len);
+    assert!(!SPRING || wr.len() == len);
     let dt = inp.dt;
     let floor = ResolvedLaw::new(&inp.laws.floor, dt, None);
     let cylinder = ResolvedLaw::new(&inp.laws.cylinder, dt, None);
@@ -590,8 +658,8 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
     let present = inp.wall.is_present();
     let alpha = inp.kick.local_damping.unwrap_or(0.0);
     let mut stats = WallStats::default();
-    // Stand-in for the wall springs when they are off (never read).
-    let mut wh_off = [[0.0; 3]; 2];
+    // Stand-ins for the wall springs when they are off (never read).
+    let (mut wh_off, mut wr_off) = ([[0.0; 3]; 2], [[0.0; 3]; 2]);
     for k in 0..len {
         let (m, r) = (c.mass[k], c.radius[k]);
         let mut fi = f[k];
@@ -601,6 +669,7 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
         let props = (r, m, ii);
         let (vi, wi) = (v[k], if ROT { w[k] } else { [0.0; 3] });
         let whk = if HIST { &mut wh[k] } else { &mut wh_off };
+        let wrk = if SPRING { &mut wr[k] } else { &mut wr_off };
         // Beyond the floor or the cylinder (counted once).
         let mut escaped = false;
         // Cheap analytic pre-checks; the gaps themselves come from parry.
@@ -617,12 +686,17 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
                 r - gap.gap,
                 [0.0; 3],
                 dt,
-                &mut whk[0],
+                (&mut whk[0], &mut wrk[0]),
             );
             fi = add(fi, fw);
             tq = add(tq, tw);
-        } else if HIST {
-            whk[0] = [0.0; 3];
+        } else {
+            if HIST {
+                whk[0] = [0.0; 3];
+            }
+            if SPRING {
+                wrk[0] = [0.0; 3];
+            }
         }
         let lim = r_w - r;
         if present && (lim <= 0.0 || x[0] * x[0] + x[1] * x[1] > lim * lim) {
@@ -639,12 +713,17 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
                 r - gap.gap,
                 scale(nw, u_r),
                 dt,
-                &mut whk[1],
+                (&mut whk[1], &mut wrk[1]),
             );
             fi = add(fi, fw);
             tq = add(tq, tw);
-        } else if HIST {
-            whk[1] = [0.0; 3];
+        } else {
+            if HIST {
+                whk[1] = [0.0; 3];
+            }
+            if SPRING {
+                wrk[1] = [0.0; 3];
+            }
         }
         stats.escapes += escaped as u64;
         if DAMP {
@@ -675,8 +754,8 @@ fn gather_chunk<const ROT: bool, const HIST: bool, const KICK: bool, const DAMP:
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dem::contact::RollingModel;
     use crate::dem::solver::Solver;
+    use crate::dem::vec3::norm2;
     use crate::walls::Motion;
 
     use crate::dem::rng::lcg_symmetric as rng;
@@ -713,12 +792,26 @@ mod tests {
         g
     }
 
-    fn law(rolling: bool) -> ContactLaw {
-        crate::dem::contact::test_paper_law(if rolling {
-            RollingModel::ConstantTorque { mu_r: 0.1 }
-        } else {
-            RollingModel::None
-        })
+    impl Laws {
+        fn everywhere(law: ContactLaw) -> Self {
+            Self {
+                grain: law,
+                floor: law,
+                cylinder: law,
+            }
+        }
+    }
+
+    /// The packing's cylinder, r = 3 mm, moving out at `u_r` [m/s].
+    fn packing_cylinder(u_r: f64) -> Cylinder {
+        Cylinder {
+            r0_m: 3.0e-3,
+            motion: Motion::Radial { u_r_m_per_s: u_r },
+        }
+    }
+
+    fn law(rolling: RollingModel) -> ContactLaw {
+        crate::dem::contact::test_paper_law(rolling)
     }
 
     /// The forces and torques of a first evaluation (all springs zero), by an independent
@@ -748,7 +841,7 @@ mod tests {
                     r_eff: ri * rj / (ri + rj),
                     inv_i_sum: g.inv_inertia[i] + g.inv_inertia[j],
                 };
-                let r = laws.grain.evaluate(&c, dt, &mut [0.0; 3]);
+                let r = laws.grain.evaluate(&c, dt, &mut [0.0; 3], &mut [0.0; 3]);
                 let nft = cross(n, r.tangential);
                 f[i] = add(f[i], r.force);
                 f[j] = sub(f[j], r.force);
@@ -773,7 +866,7 @@ mod tests {
                     r - gap.gap,
                     [0.0; 3],
                     dt,
-                    &mut [0.0; 3],
+                    (&mut [0.0; 3], &mut [0.0; 3]),
                 );
                 f[k] = add(f[k], fw);
                 t[k] = add(t[k], tw);
@@ -790,7 +883,7 @@ mod tests {
                     r - gap.gap,
                     scale(nw, 0.0),
                     dt,
-                    &mut [0.0; 3],
+                    (&mut [0.0; 3], &mut [0.0; 3]),
                 );
                 f[k] = add(f[k], fw);
                 t[k] = add(t[k], tw);
@@ -801,7 +894,8 @@ mod tests {
 
     /// The scattered sums of the solver, cut into 1, 3 and 4 parts (on as many threads),
     /// equal the sequential reference bit for bit: the paper's law on equal grains (the
-    /// vectorised batches), unequal grains (the scalar kernel) and the rolling torque.
+    /// vectorised batches), unequal grains (the scalar kernel), the rolling torque and the
+    /// rolling spring–dashpot (the scalar kernel).
     #[test]
     fn scattered_forces_equal_a_sequential_pair_loop_bit_for_bit() {
         let wall = Cylinder {
@@ -809,12 +903,24 @@ mod tests {
             motion: Motion::Radial { u_r_m_per_s: 0.0 },
         };
         let (gravity, dt) = ([0.0, 0.0, -9.81], 1e-7);
-        for (poly, rolling) in [(false, false), (true, false), (false, true)] {
+        let torque = RollingModel::ConstantTorque { mu_r: 0.1 };
+        let spring = RollingModel::SpringDashpot {
+            mu_r: 0.1,
+            k_r: 1.45e4,
+            beta_r: 1.0,
+        };
+        let none = RollingModel::None;
+        for (poly, rolling) in [
+            (false, none),
+            (true, none),
+            (false, torque),
+            (false, spring),
+        ] {
             let g = packing(poly);
             let laws = Laws {
                 grain: law(rolling),
                 floor: law(rolling),
-                cylinder: law(false),
+                cylinder: law(none),
             };
             let want = reference(&g, &laws, &wall, gravity, dt);
             // The packing has many contacts, floor and cylinder ones among them.
@@ -845,9 +951,114 @@ mod tests {
                     .collect();
                 assert!(
                     got == want,
-                    "poly {poly} rolling {rolling}, {threads} parts differ from the reference"
+                    "poly {poly} rolling {rolling:?}, {threads} parts differ from the reference"
                 );
             }
         }
+    }
+
+    /// The rolling spring stores what its torque takes: frictionless grains (no tangential
+    /// force, so only the rolling torque changes ω) with random spins and undamped springs
+    /// below their cap conserve kinetic + rotational + elastic energy, ½ k_r |ξ|² included,
+    /// to second order in dt (velocity Verlet), while the spins change markedly. A torque of
+    /// the wrong sign or a displacement not carried between steps would not conserve it.
+    #[test]
+    fn the_rolling_spring_conserves_energy_without_dashpots() {
+        let law = ContactLaw {
+            normal: crate::dem::contact::NormalModel::Linear { k_n: 1.45e4 },
+            damping: crate::dem::contact::DampingModel::None,
+            tangential: crate::dem::contact::TangentialModel::None,
+            rolling: RollingModel::SpringDashpot {
+                mu_r: 1.0,
+                k_r: 1.45e4,
+                beta_r: 0.0,
+            },
+        };
+        let (laws, wall) = (Laws::everywhere(law), packing_cylinder(0.0));
+        let drift = |dt: f64, steps: usize| {
+            let g = packing(false);
+            let spin0: f64 = g.omega.iter().map(|w| norm2(*w).sqrt()).sum();
+            let mut s = Solver::new(g, laws, wall, [0.0; 3], dt, 1e-4, false, None, true);
+            for _ in 0..steps {
+                s.step().unwrap();
+            }
+            let spin: f64 = s.grains().omega.iter().map(|w| norm2(*w).sqrt()).sum();
+            assert!((spin / spin0 - 1.0).abs() > 0.1, "spins barely changed");
+            assert!(s.pairs.rolling.iter().any(|x| norm2(*x) > 0.0));
+            let l = s.ledger.unwrap();
+            l.max_drift_j / l.initial_j
+        };
+        let (e1, e2) = (drift(2e-8, 4000), drift(4e-8, 2000));
+        assert!(e1 < 1e-5, "drift {e1:e}");
+        assert!(e2 / e1 > 2.5 && e2 / e1 < 6.0, "order: {e1:e} {e2:e}");
+    }
+
+    /// The rolling displacements travel with the checkpoint: grains with tangential
+    /// friction and the rolling spring–dashpot, saved after 200 steps and loaded into a fresh
+    /// solver, continue to the bits of a solver that never stopped. The displacements are
+    /// loaded at save time and matter: zeroed after the load, the run takes other bits.
+    #[test]
+    fn a_checkpoint_carries_the_rolling_displacements() {
+        use crate::dem::solver_state;
+        use crate::output::checkpoint::{CheckpointReader, CheckpointWriter};
+        let sds = RollingModel::SpringDashpot {
+            mu_r: 0.1,
+            k_r: 1.45e4,
+            beta_r: 1.0,
+        };
+        let law = crate::dem::contact::test_paper_law(sds);
+        let (laws, wall) = (Laws::everywhere(law), packing_cylinder(0.01));
+        let fresh = || {
+            Solver::new(
+                packing(true),
+                laws,
+                wall,
+                [0.0, 0.0, -9.81],
+                1e-7,
+                1e-4,
+                true,
+                None,
+                false,
+            )
+        };
+        let bits = |s: &Solver| -> Vec<u64> {
+            let g = s.grains();
+            g.pos
+                .iter()
+                .chain(&g.vel)
+                .chain(&g.omega)
+                .flatten()
+                .map(|x| x.to_bits())
+                .collect()
+        };
+        let mut a = fresh();
+        for _ in 0..200 {
+            a.step().unwrap();
+        }
+        assert!(a.pairs.rolling.iter().filter(|x| norm2(**x) > 0.0).count() > 100);
+        assert!(a.wall_roll.iter().flatten().any(|x| norm2(*x) > 0.0));
+        let mut w = CheckpointWriter::new();
+        solver_state::save(&a, &mut w);
+        let file = w.finish(1, 200);
+        for _ in 0..200 {
+            a.step().unwrap();
+        }
+        let resumed = |zero: bool| {
+            let mut b = fresh();
+            solver_state::load(&mut b, &mut CheckpointReader::open(&file, 1).unwrap()).unwrap();
+            if zero {
+                b.pairs.rolling.fill([0.0; 3]);
+                b.wall_roll.fill([[0.0; 3]; 2]);
+            }
+            for _ in 0..200 {
+                b.step().unwrap();
+            }
+            bits(&b)
+        };
+        assert!(bits(&a) == resumed(false), "the resumed run differs");
+        assert!(
+            bits(&a) != resumed(true),
+            "the displacements changed nothing"
+        );
     }
 }

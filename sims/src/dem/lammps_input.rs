@@ -181,6 +181,19 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
         RotationalResistance::RollingFriction { coefficient, .. } if coefficient > 0.0 => {
             Some((co.k_n, 2.0 * (m_star * co.k_n).sqrt(), coefficient))
         }
+        // The same model term by term: talus's k_r and γ_r (for grains of the mean mass).
+        RotationalResistance::RollingSpringDashpot {
+            coefficient,
+            stiffness_ratio,
+            damping_ratio,
+        } if coefficient > 0.0 => {
+            let k_r = stiffness_ratio * co.k_n;
+            Some((
+                k_r,
+                damping_ratio * 2.0 * (m_star * k_r).sqrt(),
+                coefficient,
+            ))
+        }
         _ => None,
     };
     let pair_words = granular_words(&grain, x_gamma_t, rolling(&grain, 0.8 * mass));
@@ -254,6 +267,24 @@ pub fn export(s: &DemScene, pos: &[[f64; 3]], radius: &[f64], scene_label: &str)
             line("#   on a wall: the reduced moment of inertia over R_eff^2) make that spring as stiff as the normal one");
             line("#   and stop a rotation within about a contact duration, the nearest SDS comes to model A at this dt.");
             line("#   talus's torque opposes the whole relative rotation, twist included; SDS resists rolling only.");
+        }
+        RotationalResistance::RollingSpringDashpot {
+            coefficient,
+            stiffness_ratio,
+            damping_ratio,
+        } if coefficient > 0.0 => {
+            line(&format!(
+                "#   talus: rolling spring-dashpot (Ai et al. 2011, Powder Technol. 206, 269, model C), mu_r = {},",
+                num(coefficient)
+            ));
+            line(&format!(
+                "#   k_r = {} k_n, gamma_r = {} x critical 2 sqrt(m* k_r) (m* = 0.8 m between two grains, 0.4 m on a",
+                num(stiffness_ratio),
+                num(damping_ratio)
+            ));
+            line("#   wall). Here: `rolling sds k_roll gamma_roll mu_roll`, the same model term by term. LAMMPS");
+            line("#   rotates the rolling displacement into the tangent plane only when its normal part is positive,");
+            line("#   talus always does; talus computes m* per pair (the same for equal grains).");
         }
         RotationalResistance::Off => {
             line("#   off: free rotation, nothing added.");

@@ -110,13 +110,14 @@ fn lane<const ROLL: bool>(
     } else {
         ([0.0; 3], 0.0, 0.0)
     };
-    let f = law.evaluate::<true, ROLL>(
+    let f = law.evaluate::<true, ROLL, false>(
         n,
         a.rs[l] - dist,
         v_rel,
         eta,
         dt,
         &mut h,
+        &mut [0.0; 3],
         w_rel,
         r_eff,
         inv_i,
@@ -535,13 +536,14 @@ mod tests {
                     let n = scale(d, 1.0 / dist);
                     let v_rel = add(v, cross(ws, n));
                     let mut h = hk;
-                    let f = p.evaluate::<true, ROLL>(
+                    let f = p.evaluate::<true, ROLL, false>(
                         n,
                         rs - dist,
                         v_rel,
                         eta,
                         dt,
                         &mut h,
+                        &mut [0.0; 3],
                         w,
                         r_eff,
                         inv_i,

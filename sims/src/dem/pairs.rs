@@ -1,4 +1,5 @@
-//! Verlet pair list with a skin, plus the per-contact tangential history.
+//! Verlet pair list with a skin, plus the per-contact history: the tangential spring and,
+//! with the rolling spring–dashpot, the rolling displacement.
 //!
 //! Pairs (i < j) within 2 R_max + skin are listed (half list from the shared
 //! [`NeighbourList`]); the list is rebuilt when any grain moved more than skin/2 since the
@@ -59,16 +60,20 @@ pub struct PairList {
     lex: Vec<u32>,
     /// Tangential spring force on i per pair; empty when friction is off.
     pub history: Vec<V3>,
+    /// Rolling displacement ξ per pair; empty unless the rolling spring–dashpot is on.
+    pub rolling: Vec<V3>,
     old_i: Vec<u32>,
     old_j: Vec<u32>,
     old_lex: Vec<u32>,
     old_history: Vec<V3>,
+    old_rolling: Vec<V3>,
     /// Rebuild scratch: pairs per grain as j, then a cursor per group.
     scratch: Vec<u32>,
     /// Positions at the last build.
     x_ref: Vec<V3>,
     pub builds: u64,
     with_history: bool,
+    with_rolling: bool,
 }
 
 impl PairList {
@@ -183,8 +188,34 @@ impl PairList {
         &self.out_i
     }
 
+    /// The rolling displacements in (i, j) order (empty unless the rolling spring is on).
+    pub fn rolling_in_order(&self) -> Vec<V3> {
+        self.lex
+            .iter()
+            .filter_map(|&k| self.rolling.get(k as usize).copied())
+            .collect()
+    }
+
+    /// Set the rolling displacements from [`Self::rolling_in_order`]'s order; `false`
+    /// (nothing changed) when `x` has another length.
+    pub fn set_rolling_in_order(&mut self, x: &[V3]) -> bool {
+        if x.len() != self.rolling.len() {
+            return false;
+        }
+        for (&k, &xk) in self.lex.iter().zip(x) {
+            self.rolling[k as usize] = xk;
+        }
+        true
+    }
+
+    /// Keep a rolling displacement per pair from the next rebuild on.
+    pub fn with_rolling_springs(mut self) -> Self {
+        self.with_rolling = true;
+        self
+    }
+
     /// The layout and the springs, for the pair pass (springs mutable).
-    pub fn layout_mut(&mut self) -> (Layout<'_>, &mut [V3]) {
+    pub fn layout_mut(&mut self) -> (Layout<'_>, &mut [V3], &mut [V3]) {
         (
             Layout {
                 pair_i: &self.pair_i,
@@ -194,6 +225,7 @@ impl PairList {
                 cross_base: &self.cross_base,
             },
             &mut self.history,
+            &mut self.rolling,
         )
     }
 
@@ -217,6 +249,7 @@ impl PairList {
         std::mem::swap(&mut self.pair_j, &mut self.old_j);
         std::mem::swap(&mut self.lex, &mut self.old_lex);
         std::mem::swap(&mut self.history, &mut self.old_history);
+        std::mem::swap(&mut self.rolling, &mut self.old_rolling);
         self.grid.rebuild(pos);
         self.list.build(&self.grid, pos, self.cutoff, true);
         let n = pos.len();
@@ -292,9 +325,13 @@ impl PairList {
         for p in 0..parts {
             self.out_start[p + 1] += self.out_start[p];
         }
-        if self.with_history {
-            self.history.clear();
-            self.history.resize(np, [0.0; 3]);
+        if self.with_history || self.with_rolling {
+            let fresh = |on: bool, v: &mut Vec<V3>| {
+                v.clear();
+                v.resize(if on { np } else { 0 }, [0.0; 3]);
+            };
+            fresh(self.with_history, &mut self.history);
+            fresh(self.with_rolling, &mut self.rolling);
             // Merge the two lists in (i, j) order.
             let key = |pi: &[u32], pj: &[u32], k: u32| (pi[k as usize], pj[k as usize]);
             let mut p = 0;
@@ -307,7 +344,13 @@ impl PairList {
                 }
                 if p < self.old_lex.len() && key(&self.old_i, &self.old_j, self.old_lex[p]) == want
                 {
-                    self.history[q as usize] = self.old_history[self.old_lex[p] as usize];
+                    let (q, o) = (q as usize, self.old_lex[p] as usize);
+                    if self.with_history {
+                        self.history[q] = self.old_history[o];
+                    }
+                    if self.with_rolling {
+                        self.rolling[q] = self.old_rolling[o];
+                    }
                 }
             }
         }
@@ -315,6 +358,7 @@ impl PairList {
         self.old_j.clear();
         self.old_lex.clear();
         self.old_history.clear();
+        self.old_rolling.clear();
         self.x_ref.clear();
         self.x_ref.extend_from_slice(pos);
         self.builds += 1;

@@ -38,8 +38,29 @@ pub enum RotationalResistance {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         decay_rate_per_s: Option<f64>,
     },
+    /// A rolling spring and dashpot with a Coulomb-like cap: Ai et al. (2011), model C, the
+    /// elastic–plastic spring–dashpot, as LAMMPS implements it (`pair granular … rolling
+    /// sds k_roll gamma_roll mu_roll`). The torque is μ_r R_eff F_n in steady rolling, as
+    /// `rolling_friction`'s, and below that the contact holds elastically. Its stiffness is
+    /// `stiffness_ratio` × the contact's k_n (default 1), its dashpot `damping_ratio` × the
+    /// critical value of the rolling mode (default 1).
+    RollingSpringDashpot {
+        coefficient: f64,
+        #[serde(default = "one", skip_serializing_if = "is_one")]
+        stiffness_ratio: f64,
+        #[serde(default = "one", skip_serializing_if = "is_one")]
+        damping_ratio: f64,
+    },
     /// Free rotation.
     Off,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
 }
 
 impl RotationalResistance {
@@ -143,6 +164,25 @@ impl RotationalResistance {
                     Some(g) => rate("decay_rate_per_s", g, "a rate γ ≥ 0 [1/s] (0 = no decay)"),
                     None => Ok(()),
                 }
+            }
+            Self::RollingSpringDashpot {
+                coefficient,
+                stiffness_ratio,
+                damping_ratio,
+            } => {
+                in_01("coefficient", coefficient, "a number in [0, 1]")?;
+                if !(stiffness_ratio.is_finite() && stiffness_ratio > 0.0) {
+                    return Err(FieldError::new(
+                        &format!("{F}.stiffness_ratio"),
+                        stiffness_ratio,
+                        "a ratio k_r / k_n > 0",
+                    ));
+                }
+                rate(
+                    "damping_ratio",
+                    damping_ratio,
+                    "a ratio β_r ≥ 0 of the critical damping (0 = no dashpot)",
+                )
             }
             Self::Off => Ok(()),
         }

@@ -21,10 +21,20 @@ pub fn laws(s: &DemScene, grain_friction_deg: f64) -> Laws {
             DampingModel::None
         }
     };
-    let rolling = match fx.rotational_resistance {
+    // Per contact kind: the spring's stiffness scales with that kind's k_n.
+    let rolling = |k_n: f64| match fx.rotational_resistance {
         RotationalResistance::RollingFriction { coefficient, .. } if coefficient > 0.0 => {
             RollingModel::ConstantTorque { mu_r: coefficient }
         }
+        RotationalResistance::RollingSpringDashpot {
+            coefficient,
+            stiffness_ratio,
+            damping_ratio,
+        } if coefficient > 0.0 => RollingModel::SpringDashpot {
+            mu_r: coefficient,
+            k_r: stiffness_ratio * k_n,
+            beta_r: damping_ratio,
+        },
         _ => RollingModel::None,
     };
     let tangential = |k_s: f64, phi_deg: f64| {
@@ -37,22 +47,22 @@ pub fn laws(s: &DemScene, grain_friction_deg: f64) -> Laws {
             TangentialModel::None
         }
     };
-    let wall = |w: &WallContactSpec| ContactLaw {
-        normal: NormalModel::Linear {
-            k_n: s.contact_stiffness(w.k_n_n_per_m),
-        },
-        damping: damping(w.damped),
-        tangential: tangential(w.k_s_n_per_m, w.friction_deg),
-        rolling,
+    let wall = |w: &WallContactSpec| {
+        let k_n = s.contact_stiffness(w.k_n_n_per_m);
+        ContactLaw {
+            normal: NormalModel::Linear { k_n },
+            damping: damping(w.damped),
+            tangential: tangential(w.k_s_n_per_m, w.friction_deg),
+            rolling: rolling(k_n),
+        }
     };
+    let k_n = s.contact_stiffness(s.contact.k_n_n_per_m);
     Laws {
         grain: ContactLaw {
-            normal: NormalModel::Linear {
-                k_n: s.contact_stiffness(s.contact.k_n_n_per_m),
-            },
+            normal: NormalModel::Linear { k_n },
             damping: damping(true),
             tangential: tangential(s.contact.k_s_n_per_m, grain_friction_deg),
-            rolling,
+            rolling: rolling(k_n),
         },
         floor: wall(&s.contact.floor),
         cylinder: wall(&s.contact.cylinder),

@@ -18,6 +18,7 @@
 
 use super::chunks::Chunks;
 use super::contact::law::ResolvedLaw;
+use super::contact::ContactLaw;
 use super::forces::{
     chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, WallStats,
 };
@@ -65,6 +66,9 @@ pub struct Solver {
     pub time: f64,
     pub step: u64,
     pub(crate) wall_hist: Vec<[V3; 2]>,
+    /// Grain i's floor and cylinder rolling displacements (empty unless the rolling
+    /// spring–dashpot is on).
+    pub(crate) wall_roll: Vec<[V3; 2]>,
     /// Wall statistics of the last force evaluation.
     pub stats: WallStats,
     /// Σ over steps of grains found beyond a wall.
@@ -77,6 +81,8 @@ pub struct Solver {
     local_damping: Option<f64>,
     pub ledger: Option<EnergyLedger>,
     hist: bool,
+    /// The rolling torque is the spring–dashpot's (rolling displacements kept).
+    pub(crate) spring: bool,
     /// A fixed work split for the parallel passes (tests; set with [`Self::set_chunks`]);
     /// `None`: from the work and the thread count ([`Chunks::for_work`]). Never changes
     /// the bits.
@@ -99,8 +105,20 @@ impl Solver {
     ) -> Self {
         let r_max = grains.radius.iter().cloned().fold(0.0, f64::max);
         let n = grains.len();
+        let spring = laws.rolling_springs();
+        let mut pairs = PairList::new(r_max, skin, hist);
+        if spring {
+            pairs = pairs.with_rolling_springs();
+        }
+        let per_grain = |on: bool| {
+            if on {
+                vec![[[0.0; 3]; 2]; n]
+            } else {
+                Vec::new()
+            }
+        };
         let mut s = Self {
-            pairs: PairList::new(r_max, skin, hist),
+            pairs,
             next: Opened::default(),
             next_d2: None,
             cross: Vec::new(),
@@ -112,17 +130,15 @@ impl Solver {
             dt,
             time: 0.0,
             step: 0,
-            wall_hist: if hist {
-                vec![[[0.0; 3]; 2]; n]
-            } else {
-                Vec::new()
-            },
+            wall_hist: per_grain(hist),
+            wall_roll: per_grain(spring),
             stats: WallStats::default(),
             escapes_total: 0,
             omega_factor,
             local_damping: None,
             ledger: None,
             hist,
+            spring,
             chunks: None,
             grains,
         };
@@ -220,23 +236,28 @@ impl Solver {
             self.dt,
             self.gravity,
         );
-        // One monomorphised loop per combination of effects (rolling or springs imply ROT).
+        // The grain law's own rolling model (the walls' may differ).
+        let spring = law.rolling && law.spring;
+        // One monomorphised loop per combination of effects (rolling or springs imply ROT;
+        // the rolling spring implies rolling).
         macro_rules! pass {
-            ($($rot:literal $tang:literal $roll:literal $eta:literal),*) => {
-                match (rot, tang, roll, eta) {
-                    $(($rot, $tang, $roll, $eta) => {
-                        pair_pass::<$rot, $tang, $roll, $eta>(g, p, o, r, &law, dt, grav)
+            ($($rot:literal $tang:literal $roll:literal $eta:literal $spr:literal),*) => {
+                match (rot, tang, roll, eta, spring) {
+                    $(($rot, $tang, $roll, $eta, $spr) => {
+                        pair_pass::<$rot, $tang, $roll, $eta, $spr>(g, p, o, r, &law, dt, grav)
                     })*
                     _ => unreachable!("a torque-free grain set with a torque-giving law"),
                 }
             };
         }
         pass!(
-            false false false false, false false false true,
-            true false false false, true false false true,
-            true true false false, true true false true,
-            true false true false, true false true true,
-            true true true false, true true true true
+            false false false false false, false false false true false,
+            true false false false false, true false false true false,
+            true true false false false, true true false true false,
+            true false true false false, true false true true false,
+            true true true false false, true true true true false,
+            true false true false true, true false true true true,
+            true true true false true, true true true true true
         );
         let inp = GatherInput {
             pairs: &self.pairs,
@@ -256,7 +277,8 @@ impl Solver {
         if KICK {
             self.next.fit(self.grains.len(), rot);
         }
-        let (g, wh, next) = (&mut self.grains, &mut self.wall_hist[..], &mut self.next);
+        let wh = (&mut self.wall_hist[..], &mut self.wall_roll[..]);
+        let (g, next) = (&mut self.grains, &mut self.next);
         macro_rules! gather {
             ($($rot:literal $hist:literal $roll:literal),*) => {
                 match (rot, self.hist, roll) {
@@ -394,13 +416,18 @@ impl Solver {
             .sum()
     }
 
-    /// Elastic energy in the contact springs now: Σ ½ k_n δ² + |F_s|² / (2 k_s) [J].
+    /// Elastic energy in the contact springs now: Σ ½ k_n δ² + |F_s|² / (2 k_s) [J], and
+    /// ½ k_r |ξ|² for the rolling springs.
     pub fn elastic_j(&self) -> f64 {
         let g = &self.grains;
-        let spring = |k_n: f64, k_s: f64, overlap: f64, fs: Option<&V3>| {
+        let spring = |law: &ContactLaw, overlap: f64, fs: Option<&V3>, xi: Option<&V3>| {
+            let (k_n, k_s) = (law.k_n(), law.k_s());
             let mut e = 0.5 * k_n * overlap * overlap;
             if let (Some(f), true) = (fs, k_s > 0.0) {
                 e += 0.5 * norm2(*f) / k_s;
+            }
+            if let Some(x) = xi {
+                e += 0.5 * law.k_r() * norm2(*x);
             }
             e
         };
@@ -414,20 +441,22 @@ impl Solver {
             let d = sub(g.pos[j], g.pos[i]);
             let ov = g.radius[i] + g.radius[j] - dot(d, d).sqrt();
             if ov > 0.0 {
-                e += spring(l.grain.k_n(), l.grain.k_s(), ov, self.pairs.history.get(k));
+                let (h, x) = (self.pairs.history.get(k), self.pairs.rolling.get(k));
+                e += spring(&l.grain, ov, h, x);
             }
         }
         let r_w = self.wall.radius_at(self.time);
         for (i, (&p, &r)) in g.pos.iter().zip(&g.radius).enumerate() {
-            let wh = self.wall_hist.get(i);
+            let (wh, wr) = (self.wall_hist.get(i), self.wall_roll.get(i));
             let ov = r - floor_gap(p).gap;
             if ov > 0.0 {
-                e += spring(l.floor.k_n(), l.floor.k_s(), ov, wh.map(|w| &w[0]));
+                e += spring(&l.floor, ov, wh.map(|w| &w[0]), wr.map(|w| &w[0]));
             }
             if self.wall.is_present() {
                 let ov = r - cylinder_gap(r_w, p).gap;
                 if ov > 0.0 {
-                    e += spring(l.cylinder.k_n(), l.cylinder.k_s(), ov, wh.map(|w| &w[1]));
+                    let (h, x) = (wh.map(|w| &w[1]), wr.map(|w| &w[1]));
+                    e += spring(&l.cylinder, ov, h, x);
                 }
             }
         }

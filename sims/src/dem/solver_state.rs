@@ -45,6 +45,10 @@ pub fn save(s: &Solver, w: &mut CheckpointWriter) {
     // In (i, j) order: a resume may cut the grains into another number of parts.
     w.array(&s.pairs.springs_in_order());
     w.array(&s.wall_hist);
+    if s.spring {
+        w.array(&s.pairs.rolling_in_order());
+        w.array(&s.wall_roll);
+    }
     w.value(s.stats.cylinder_contacts);
     w.value(s.stats.escapes);
     w.option(s.ledger.map(|l| [l.initial_j, l.total_j, l.max_drift_j]));
@@ -106,6 +110,17 @@ pub fn load(s: &mut Solver, r: &mut CheckpointReader<'_>) -> Result<(), Checkpoi
         ));
     }
     r.array_exact("DEM wall springs", &mut s.wall_hist)?;
+    if s.spring {
+        let rolling: Vec<[f64; 3]> = r.array()?;
+        if !s.pairs.set_rolling_in_order(&rolling) {
+            return Err(mismatch(
+                "DEM pair rolling displacements count",
+                s.pairs.rolling.len(),
+                rolling.len(),
+            ));
+        }
+        r.array_exact("DEM wall rolling displacements", &mut s.wall_roll)?;
+    }
     s.stats.cylinder_contacts = r.value()?;
     s.stats.escapes = r.value()?;
     let ledger: Option<[f64; 3]> = r.option()?;

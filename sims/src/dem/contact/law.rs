@@ -7,7 +7,7 @@ use super::{
     linear, ContactForce, ContactKinematics, ContactLaw, DampingModel, RollingModel,
     TangentialModel,
 };
-use crate::dem::vec3::{add, dot, norm2, scale, sub, V3};
+use crate::dem::vec3::{add, cross, dot, norm2, scale, sub, V3};
 
 /// Resolved grain–grain law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +24,10 @@ pub struct ResolvedLaw {
     pub mu: f64,
     /// Rolling-resistance coefficient μ_r (unused when rolling resistance is off).
     pub mu_r: f64,
+    /// Rolling spring stiffness k_r [N/m] and its damping ratio β_r (the spring–dashpot
+    /// model only).
+    pub k_r: f64,
+    pub beta_r: f64,
     /// (η_n, η_t) [N s/m] when every pair has the same ones (all grains of one mass, or
     /// no dashpot); `None`: computed per pair from its reduced mass.
     pub eta: Option<(f64, f64)>,
@@ -31,6 +35,8 @@ pub struct ResolvedLaw {
     pub tangential: bool,
     /// The law has a rolling torque.
     pub rolling: bool,
+    /// That torque is the rolling spring–dashpot's (else the constant torque).
+    pub spring: bool,
 }
 
 impl ResolvedLaw {
@@ -48,9 +54,10 @@ impl ResolvedLaw {
             TangentialModel::None => (0.0, 0.0, false),
             TangentialModel::LinearHistory { k_s, mu } => (k_s, mu, true),
         };
-        let (mu_r, rolling) = match law.rolling {
-            RollingModel::None => (0.0, false),
-            RollingModel::ConstantTorque { mu_r } => (mu_r, true),
+        let (mu_r, k_r, beta_r, rolling, spring) = match law.rolling {
+            RollingModel::None => (0.0, 0.0, 0.0, false, false),
+            RollingModel::ConstantTorque { mu_r } => (mu_r, 0.0, 0.0, true, false),
+            RollingModel::SpringDashpot { mu_r, k_r, beta_r } => (mu_r, k_r, beta_r, true, true),
         };
         let mut s = Self {
             k_n: law.k_n(),
@@ -59,9 +66,12 @@ impl ResolvedLaw {
             k_s_dt: k_s * dt,
             mu,
             mu_r,
+            k_r,
+            beta_r,
             eta: None,
             tangential,
             rolling,
+            spring,
         };
         s.eta = match law.damping {
             DampingModel::None => Some((0.0, 0.0)),
@@ -80,20 +90,35 @@ impl ResolvedLaw {
     /// [`Self::evaluate`] for one contact given by its kinematics, the effects chosen by
     /// the law's own flags (the wall loops, where one law serves every grain).
     #[inline(always)]
-    pub fn evaluate_contact(&self, c: &ContactKinematics, dt: f64, h: &mut V3) -> ContactForce {
+    pub fn evaluate_contact(
+        &self,
+        c: &ContactKinematics,
+        dt: f64,
+        h: &mut V3,
+        roll: &mut V3,
+    ) -> ContactForce {
         let eta = self.eta.unwrap_or_else(|| self.eta_for(c.m_eff));
         let (n, d, v, w, r, i) = (c.n, c.overlap, c.v_rel, c.w_rel, c.r_eff, c.inv_i_sum);
-        match (self.tangential, self.rolling) {
-            (true, true) => self.evaluate::<true, true>(n, d, v, eta, dt, h, w, r, i),
-            (true, false) => self.evaluate::<true, false>(n, d, v, eta, dt, h, w, r, i),
-            (false, true) => self.evaluate::<false, true>(n, d, v, eta, dt, h, w, r, i),
-            (false, false) => self.evaluate::<false, false>(n, d, v, eta, dt, h, w, r, i),
+        macro_rules! law {
+            ($t:literal, $r:literal, $s:literal) => {
+                self.evaluate::<$t, $r, $s>(n, d, v, eta, dt, h, roll, w, r, i)
+            };
+        }
+        // A spring counts only with a rolling torque.
+        match (self.tangential, self.rolling, self.spring) {
+            (true, true, true) => law!(true, true, true),
+            (true, true, false) => law!(true, true, false),
+            (true, false, _) => law!(true, false, false),
+            (false, true, true) => law!(false, true, true),
+            (false, true, false) => law!(false, true, false),
+            (false, false, _) => law!(false, false, false),
         }
     }
 
     /// The contact law, the one definition every contact uses: the force on i of one
     /// touching contact (`overlap` > 0), updating the tangential spring `history` when
-    /// `TANG`; `ROLL` adds the rolling torque (then `w_rel`, `r_eff`, `inv_i_sum` are read).
+    /// `TANG`; `ROLL` adds the rolling torque (then `w_rel`, `r_eff`, `inv_i_sum` are read),
+    /// with `SPRING` the spring–dashpot's, updating the rolling displacement `roll`.
     /// Conventions are those of [`ContactLaw`]. The pair loop calls it on scalars, the
     /// vectorised batch ([`crate::dem::pair_batch`]) once per lane, the walls through
     /// [`ContactLaw::evaluate`].
@@ -109,10 +134,15 @@ impl ResolvedLaw {
     ///    μ F_n; sliding, the spring keeps exactly the force on the cone (LAMMPS
     ///    gran/hooke/history convention).
     /// 3. Rolling: the constant torque −μ_r R_eff F_n ω̂_rel (Zhou et al. 1999; Ai et al.
-    ///    2011, model A), at most what stops ω_rel within this step (no reversal).
+    ///    2011, model A), at most what stops ω_rel within this step (no reversal); or, with
+    ///    `SPRING`, the spring–dashpot of [`RollingModel::SpringDashpot`] (Ai et al. 2011,
+    ///    model C): ξ rotated into the tangent plane keeping |ξ| and advanced by v_roll Δt,
+    ///    v_roll = R_eff (n × ω_rel); F_r = −k_r ξ − γ_r v_roll held to μ_r F_n, the spring
+    ///    then keeping ξ = −(F_r + γ_r v_roll) / k_r (LAMMPS `rolling sds`); torque
+    ///    R_eff F_r × n.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub fn evaluate<const TANG: bool, const ROLL: bool>(
+    pub fn evaluate<const TANG: bool, const ROLL: bool, const SPRING: bool>(
         &self,
         n: V3,
         overlap: f64,
@@ -120,6 +150,7 @@ impl ResolvedLaw {
         (eta_n, eta_t): (f64, f64),
         dt: f64,
         history: &mut V3,
+        roll: &mut V3,
         w_rel: V3,
         r_eff: f64,
         inv_i_sum: f64,
@@ -132,17 +163,7 @@ impl ResolvedLaw {
             ..Default::default()
         };
         if TANG {
-            let h = *history;
-            let old2 = norm2(h);
-            let fs = sub(h, scale(n, dot(h, n)));
-            let new2 = norm2(fs);
-            // × 1 is exact where there is nothing to rotate.
-            let keep = if new2 > 0.0 {
-                (old2 / new2).sqrt()
-            } else {
-                1.0
-            };
-            let fs = sub(scale(fs, keep), scale(v_t, self.k_s_dt));
+            let fs = sub(into_tangent_plane(*history, n), scale(v_t, self.k_s_dt));
             let ft = sub(fs, scale(v_t, eta_t));
             let cap = linear::coulomb_cap(norm2(ft).sqrt(), self.mu, f_n);
             let slide = cap < 1.0;
@@ -152,7 +173,23 @@ impl ResolvedLaw {
             out.force = add(out.force, ft);
             out.tangential = ft;
         }
-        if ROLL {
+        if ROLL && SPRING {
+            let v_roll = scale(cross(n, w_rel), r_eff);
+            let xi = add(into_tangent_plane(*roll, n), scale(v_roll, dt));
+            // γ_r = 2 β_r √(m* k_r), m* = 1 / (R_eff² Σ 1/I).
+            let gamma = 2.0 * self.beta_r * (self.k_r / (r_eff * r_eff * inv_i_sum)).sqrt();
+            let f0 = sub(scale(xi, -self.k_r), scale(v_roll, gamma));
+            let f0_mag = norm2(f0).sqrt();
+            let limit = self.mu_r * f_n.max(0.0);
+            let slip = f0_mag > limit;
+            let fr = if slip { scale(f0, limit / f0_mag) } else { f0 };
+            *roll = if slip {
+                scale(add(fr, scale(v_roll, gamma)), -1.0 / self.k_r)
+            } else {
+                xi
+            };
+            out.rolling_torque = scale(cross(fr, n), r_eff);
+        } else if ROLL {
             // With ω_rel = 0 the quotient is NaN (0/0) and is not picked.
             let w2 = norm2(w_rel);
             let w = w2.sqrt();
@@ -162,6 +199,22 @@ impl ResolvedLaw {
         }
         out
     }
+}
+
+/// A contact's stored spring (or displacement) `x` turned into the tangent plane of the new
+/// normal `n`, keeping |x|: its normal part removed and the rest rescaled (× 1, exact, where
+/// nothing is left to rotate). A select, not a branch, for the vectorised batches.
+#[inline(always)]
+fn into_tangent_plane(x: V3, n: V3) -> V3 {
+    let old2 = norm2(x);
+    let xs = sub(x, scale(n, dot(x, n)));
+    let new2 = norm2(xs);
+    let keep = if new2 > 0.0 {
+        (old2 / new2).sqrt()
+    } else {
+        1.0
+    };
+    scale(xs, keep)
 }
 
 #[cfg(test)]
@@ -193,7 +246,18 @@ mod tests {
         let mut h = [0.0; 3];
         let n = [0.0, 0.0, -1.0];
         let v = [0.1, 0.0, -0.1];
-        let f = p.evaluate::<true, false>(n, 0.01, v, eta, 1e-3, &mut h, [0.0; 3], 0.0, 0.0);
+        let f = p.evaluate::<true, false, false>(
+            n,
+            0.01,
+            v,
+            eta,
+            1e-3,
+            &mut h,
+            &mut [0.0; 3],
+            [0.0; 3],
+            0.0,
+            0.0,
+        );
         assert!((f.force[2] - 1.2).abs() < 1e-14, "{f:?}");
         assert!((h[0] + 0.008).abs() < 1e-15, "{h:?}");
         assert!((f.tangential[0] + 0.108).abs() < 1e-14, "{f:?}");
@@ -209,8 +273,19 @@ mod tests {
         let torque = |w: V3| {
             let mut h = [0.0; 3];
             let eta = (0.0, 0.0);
-            p.evaluate::<true, true>(n, d, [0.0; 3], eta, 1e-3, &mut h, w, 0.5, 10.0)
-                .rolling_torque
+            p.evaluate::<true, true, false>(
+                n,
+                d,
+                [0.0; 3],
+                eta,
+                1e-3,
+                &mut h,
+                &mut [0.0; 3],
+                w,
+                0.5,
+                10.0,
+            )
+            .rolling_torque
         };
         // F_n = 1 N: the cap is 0.2 × 0.5 × 1 = 0.1 N m; ω = 20 1/s may take 20 / (1e-3 × 10)
         // = 2000 N m, so the cap binds.
@@ -237,7 +312,9 @@ mod tests {
             damping: DampingModel::None,
             ..l
         };
-        let t = undamped.evaluate(&c, 1e-3, &mut [0.0; 3]).rolling_torque;
+        let t = undamped
+            .evaluate(&c, 1e-3, &mut [0.0; 3], &mut [0.0; 3])
+            .rolling_torque;
         assert!((t[1] + 0.1).abs() < 1e-15, "{t:?}");
     }
 
@@ -254,10 +331,98 @@ mod tests {
         // F_n = 1 N, μ F_n = 0.5 N.
         for v in [[0.0; 3], [-1.0, 0.0, 0.0]] {
             let mut h = [0.5, 0.0, 0.0];
-            let f =
-                p.evaluate::<true, false>(n, 0.01, v, (0.0, 0.0), 1e-3, &mut h, [0.0; 3], 0.0, 0.0);
+            let f = p.evaluate::<true, false, false>(
+                n,
+                0.01,
+                v,
+                (0.0, 0.0),
+                1e-3,
+                &mut h,
+                &mut [0.0; 3],
+                [0.0; 3],
+                0.0,
+                0.0,
+            );
             assert!(h[0] <= 0.5 && (h[0] - 0.5).abs() < 1e-15, "{h:?}");
             assert_eq!(f.tangential, h);
         }
+    }
+
+    /// The rolling spring–dashpot by hand (LAMMPS `rolling sds`): two equal grains
+    /// (R_eff = 0.5, Σ 1/I = 10, so m* = 1 / (0.25 × 10) = 0.4) touching along n = −z with
+    /// F_n = 1 N; ω_rel = (0, 2, 0) gives v_roll = R_eff n × ω = 0.5 × (2, 0, 0) = (1, 0, 0).
+    /// With k_r = 100, β_r = 0.5 (γ_r = 2 × 0.5 × √(0.4 × 100) = √40) and dt = 1e-3 a fresh
+    /// contact has ξ = (1e-3, 0, 0) and F_r = −0.1 − √40 along x, beyond the cap μ_r F_n =
+    /// 0.3: the force is capped and the spring keeps ξ = −(F_r + γ_r v_roll) / k_r; the
+    /// torque is R_eff F_r × n. Without the dashpot and below the cap it is the spring alone.
+    #[test]
+    fn rolling_spring_dashpot_by_hand() {
+        let l = ContactLaw {
+            damping: DampingModel::None,
+            rolling: RollingModel::SpringDashpot {
+                mu_r: 0.3,
+                k_r: 100.0,
+                beta_r: 0.5,
+            },
+            ..law(RollingModel::None)
+        };
+        let p = ResolvedLaw::new(&l, 1e-3, Some(1.0));
+        let (n, w) = ([0.0, 0.0, -1.0], [0.0, 2.0, 0.0]);
+        let eval = |p: &ResolvedLaw, x: &mut V3| {
+            let mut h = [0.0; 3];
+            p.evaluate::<true, true, true>(
+                n,
+                0.01,
+                [0.0; 3],
+                (0.0, 0.0),
+                1e-3,
+                &mut h,
+                x,
+                w,
+                0.5,
+                10.0,
+            )
+        };
+        let mut x = [0.0; 3];
+        let t = eval(&p, &mut x).rolling_torque;
+        // F_r = (−0.3, 0, 0); R_eff F_r × n = 0.5 (−0.3 x̂ × −ẑ) = 0.5 × (0, −0.3, 0).
+        assert!(
+            (t[1] + 0.15).abs() < 1e-15 && t[0] == 0.0 && t[2] == 0.0,
+            "{t:?}"
+        );
+        let gamma = 40f64.sqrt();
+        assert!((x[0] - (0.3 - gamma) / 100.0).abs() < 1e-15, "{x:?}");
+        // Undamped, from a stored ξ = (2e-3, 0, 0): ξ → 3e-3, F_r = −0.3 + … below a cap of
+        // 0.5: the spring force −k_r ξ = −0.3 exactly, torque (0, −0.15, 0).
+        let undamped = ContactLaw {
+            rolling: RollingModel::SpringDashpot {
+                mu_r: 0.5,
+                k_r: 100.0,
+                beta_r: 0.0,
+            },
+            ..l
+        };
+        let p = ResolvedLaw::new(&undamped, 1e-3, Some(1.0));
+        let mut x = [2e-3, 0.0, 0.0];
+        let t = eval(&p, &mut x).rolling_torque;
+        assert!((x[0] - 3e-3).abs() < 1e-18, "{x:?}");
+        assert!((t[1] + 0.15).abs() < 1e-15, "{t:?}");
+        // A stored ξ with a normal part is turned into the tangent plane, keeping |ξ|.
+        let mut x = [3e-3, 0.0, 4e-3];
+        let stop = [0.0; 3];
+        let mut h = [0.0; 3];
+        p.evaluate::<true, true, true>(
+            n,
+            0.01,
+            [0.0; 3],
+            (0.0, 0.0),
+            1e-3,
+            &mut h,
+            &mut x,
+            stop,
+            0.5,
+            10.0,
+        );
+        assert!((x[0] - 5e-3).abs() < 1e-18 && x[2] == 0.0, "{x:?}");
     }
 }

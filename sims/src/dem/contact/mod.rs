@@ -52,6 +52,16 @@ pub enum RollingModel {
     ConstantTorque {
         mu_r: f64,
     },
+    /// A rolling spring and dashpot on the rolling displacement ξ = ∫ R_eff (n × ω_rel) dt,
+    /// capped at μ_r F_n, beyond which the spring slips (Ai et al. 2011, model C, the
+    /// elastic–plastic spring–dashpot; LAMMPS `pair granular … rolling sds`, after Wang et
+    /// al. 2015 and Luding 2008): F_r = −k_r ξ − γ_r v_roll with γ_r = 2 β_r √(m* k_r),
+    /// m* = 1 / (R_eff² Σ 1/I) the rolling mode's mass, and the torque R_eff F_r × n on i.
+    SpringDashpot {
+        mu_r: f64,
+        k_r: f64,
+        beta_r: f64,
+    },
 }
 
 /// One contact kind's law.
@@ -106,6 +116,14 @@ impl ContactLaw {
         }
     }
 
+    /// Rolling spring stiffness k_r (0 unless the rolling spring–dashpot is on) [N/m].
+    pub fn k_r(&self) -> f64 {
+        match self.rolling {
+            RollingModel::SpringDashpot { k_r, .. } => k_r,
+            _ => 0.0,
+        }
+    }
+
     /// Normal dashpot coefficient η_n for reduced mass `m_eff` [N s/m].
     pub fn eta_n(&self, m_eff: f64) -> f64 {
         match self.damping {
@@ -116,12 +134,19 @@ impl ContactLaw {
         }
     }
 
-    /// Evaluate the law for one touching contact (`overlap` > 0), updating the tangential
-    /// spring `history` (force on i, rotated into the current tangent plane) in place: the
-    /// law resolved for this contact and evaluated by [`ResolvedLaw::evaluate`], the one
-    /// definition of the law. The force loops resolve their laws once instead.
-    pub fn evaluate(&self, c: &ContactKinematics, dt: f64, history: &mut V3) -> ContactForce {
-        ResolvedLaw::new(self, dt, None).evaluate_contact(c, dt, history)
+    /// Evaluate the law for one touching contact (`overlap` > 0), updating its tangential
+    /// spring `history` (force on i, rotated into the current tangent plane) and, with the
+    /// rolling spring, its rolling displacement `roll` in place: the law resolved for this
+    /// contact and evaluated by [`ResolvedLaw::evaluate`], the one definition of the law.
+    /// The force loops resolve their laws once instead.
+    pub fn evaluate(
+        &self,
+        c: &ContactKinematics,
+        dt: f64,
+        history: &mut V3,
+        roll: &mut V3,
+    ) -> ContactForce {
+        ResolvedLaw::new(self, dt, None).evaluate_contact(c, dt, history, roll)
     }
 }
 
@@ -179,16 +204,16 @@ mod tests {
     #[test]
     fn spring_history_and_coulomb_cap() {
         let mut h = [0.0; 3];
-        let f = law(0.5).evaluate(&kin([1.0, 0.0, 0.0]), 1e-3, &mut h);
+        let f = law(0.5).evaluate(&kin([1.0, 0.0, 0.0]), 1e-3, &mut h, &mut [0.0; 3]);
         assert!((f.force[2] - 1.0).abs() < 1e-15);
         assert!((f.force[0] + 0.08).abs() < 1e-15 && (h[0] + 0.08).abs() < 1e-15);
         let mut h = [0.0; 3];
-        let f = law(0.5).evaluate(&kin([100.0, 0.0, 0.0]), 1e-3, &mut h);
+        let f = law(0.5).evaluate(&kin([100.0, 0.0, 0.0]), 1e-3, &mut h, &mut [0.0; 3]);
         assert!((f.force[0] + 0.5).abs() < 1e-12, "{f:?}");
         assert!((h[0] + 0.5).abs() < 1e-12);
         // Rotation into the new tangent plane keeps the magnitude.
         let mut h = [0.3, 0.0, 0.4];
-        law(10.0).evaluate(&kin([0.0; 3]), 1e-3, &mut h);
+        law(10.0).evaluate(&kin([0.0; 3]), 1e-3, &mut h, &mut [0.0; 3]);
         assert!((h[0] - 0.5).abs() < 1e-15 && h[2].abs() < 1e-15);
     }
 }
