@@ -25,8 +25,8 @@ use crate::output::pieces::{cpu_model, pieces_before};
 use crate::output::{
     FrameFormat, HistoryRow, OutputError, Piece, RunDir, RunFacts, RunState, Status, Summary,
 };
-use crate::scene::{limits, SceneSpec, WallMotion};
-use crate::sim::{Checkpoint, PhysicsError, SetupError, Simulation};
+use crate::scene::{limits, OutputSpec, SceneSpec, WallMotion};
+use crate::sim::{Checkpoint, PhysicsError, Progress, SetupError, Simulation};
 
 /// Frames and history rows continue at their cadence past the estimated t_f up to this many
 /// times the requested count, and then at an interval that doubles after every further count.
@@ -541,6 +541,77 @@ struct Cadences {
     probes: Cadence,
 }
 
+/// This process's part of the run, as the loop and the checkpoints need it: the cadences,
+/// E_Pi (the potential energy at t = 0, which the stop rule measures against), when this
+/// process started (its piece's wall time), and the step it resumed at, where the
+/// checkpoint it resumed from is not written again.
+struct Leg {
+    cadences: Cadences,
+    e_pi: f64,
+    started: Instant,
+    resumed_at: Option<u64>,
+}
+
+/// The runner's recorded state at the top of a loop iteration, before that iteration's
+/// history row: what the stop's checkpoint holds.
+struct Top {
+    probes: Cadence,
+    rows: usize,
+    dt_samples: usize,
+}
+
+/// How the stepping ended.
+enum Ended {
+    /// The stop rule, with the state at the top of the last iteration.
+    Stopped { reason: StopReason, top: Top },
+    /// Before the stop rule.
+    Cut(CutShort),
+}
+
+/// What ended the stepping before the stop rule.
+enum CutShort {
+    /// An interrupt, at this progress (its checkpoint written).
+    Interrupted(Progress),
+    /// The solver failed or the time step fell below its floor.
+    Failed(PhysicsError),
+}
+
+/// When a checkpoint is due during the run: every `checkpoint_every_steps` steps and every
+/// `checkpoint_interval_s` of wall-clock time, never at the step the run resumed at (its
+/// checkpoint is the one it resumed from).
+struct CheckpointsDue {
+    every_steps: Option<u64>,
+    interval: Option<Duration>,
+    last: Instant,
+    resumed_at: Option<u64>,
+}
+
+impl CheckpointsDue {
+    fn new(out: &OutputSpec, resumed_at: Option<u64>) -> Self {
+        Self {
+            every_steps: out.checkpoint_every_steps,
+            interval: (out.checkpoint_interval_s > 0.0)
+                .then(|| Duration::from_secs_f64(out.checkpoint_interval_s)),
+            last: Instant::now(),
+            resumed_at,
+        }
+    }
+
+    /// Whether one is due at the top of the iteration at `step`.
+    fn at(&self, step: u64) -> bool {
+        let by_steps = self
+            .every_steps
+            .is_some_and(|n| step > 0 && step.is_multiple_of(n));
+        let by_clock = self.interval.is_some_and(|i| self.last.elapsed() >= i);
+        (by_steps || by_clock) && self.resumed_at != Some(step)
+    }
+
+    /// One was written now: the clock starts again.
+    fn taken(&mut self) {
+        self.last = Instant::now();
+    }
+}
+
 impl<'a, S: SceneSpec> Run<'a, S> {
     fn new(
         scene: &'a S,
@@ -591,19 +662,104 @@ impl<'a, S: SceneSpec> Run<'a, S> {
         })
     }
 
+    /// Build (or restore) the solver, step it to the stop, and write what the stop calls for.
     fn go<M: Simulation + Checkpoint>(
         mut self,
         build: impl FnOnce(&S) -> Result<M, SetupError>,
         resume: Option<(PathBuf, Vec<u8>)>,
     ) -> Result<Summary, RunError> {
         let started = Instant::now();
-        let mut sim = build(self.scene).map_err(|e| {
-            let interrupted = self
-                .opts
-                .interrupt
-                .as_ref()
-                .is_some_and(|f| f.load(Ordering::Relaxed));
-            if interrupted {
+        let mut sim = self.build_solver(build)?;
+        let mut leg = self.start_leg(&mut sim, resume.as_ref(), started)?;
+        let mut reporter = self.reporter();
+        let (reason, top) = match self.step_to_stop(&mut sim, &mut leg, &mut reporter)? {
+            Ended::Stopped { reason, top } => (reason, top),
+            Ended::Cut(cut) => return Err(self.cut_short(cut, reporter)),
+        };
+        self.checkpoint_stop(&sim, &leg, top)?;
+        self.write_last_frame(&sim)?;
+        let p = sim.progress();
+        reporter.finish(&format!(
+            "{} at t = {:.5} s after {} steps",
+            reason.describe(),
+            p.time_s,
+            p.step
+        ));
+        if !reason.is_complete() {
+            self.write_profile(&sim);
+            return Err(RunError::Incomplete {
+                reason,
+                step: p.step,
+                t_s: p.time_s,
+            });
+        }
+        self.complete(&sim, &reason, &leg)
+    }
+
+    /// This process's leg of the run: from t = 0, or from the checkpoint `resume` (its path
+    /// and bytes).
+    fn start_leg<M: Simulation + Checkpoint>(
+        &mut self,
+        sim: &mut M,
+        resume: Option<&(PathBuf, Vec<u8>)>,
+        started: Instant,
+    ) -> Result<Leg, RunError> {
+        let mut cadences = self.cadences();
+        let mut e_pi = sim.energies().potential_j;
+        let mut resumed_at = None;
+        if let Some((path, bytes)) = resume {
+            e_pi = self.restore(sim, &mut cadences, path, bytes)?;
+            resumed_at = Some(sim.progress().step);
+        }
+        Ok(Leg {
+            cadences,
+            e_pi,
+            started,
+            resumed_at,
+        })
+    }
+
+    /// The error of a run that an interrupt or a failure ended before its stop, after the
+    /// last progress line (and, for a failure, the history and frame index so far).
+    fn cut_short(&self, cut: CutShort, reporter: Reporter) -> RunError {
+        match cut {
+            CutShort::Interrupted(p) => {
+                reporter.finish(&format!("interrupted at step {}", p.step));
+                RunError::Interrupted {
+                    step: p.step,
+                    t_s: p.time_s,
+                    dir: self.dir.root().to_path_buf(),
+                }
+            }
+            CutShort::Failed(err) => {
+                reporter.finish(&format!("failed: {err}"));
+                let written = self
+                    .dir
+                    .write_history(&self.rows)
+                    .and_then(|()| self.dir.write_pvd());
+                match written {
+                    Ok(()) => err.into(),
+                    Err(e) => e.into(),
+                }
+            }
+        }
+    }
+
+    /// Whether an interrupt (SIGINT, SIGTERM, SIGHUP) has been asked for.
+    fn interrupted(&self) -> bool {
+        self.opts
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    }
+
+    /// The solver from `build`; a setup cut short by an interrupt is reported as such.
+    fn build_solver<M>(
+        &self,
+        build: impl FnOnce(&S) -> Result<M, SetupError>,
+    ) -> Result<M, RunError> {
+        build(self.scene).map_err(|e| {
+            if self.interrupted() {
                 RunError::InterruptedSetup {
                     why: e.0,
                     dir: self.dir.root().to_path_buf(),
@@ -611,10 +767,14 @@ impl<'a, S: SceneSpec> Run<'a, S> {
             } else {
                 RunError::Setup(e)
             }
-        })?;
+        })
+    }
+
+    /// The frame and history cadences of a run from t = 0.
+    fn cadences(&self) -> Cadences {
         let out = self.scene.output();
         // Frames at k·t_f,est/(N − 1), k = 0, 1, …; the one at t_n = 1 is the stop's own frame.
-        let mut c = Cadences {
+        Cadences {
             frames: Cadence::new(
                 out.frames as u64,
                 self.t_f_est_s,
@@ -625,158 +785,179 @@ impl<'a, S: SceneSpec> Run<'a, S> {
                 self.t_f_est_s,
                 OVERRUN_FACTOR * out.history_rows as u64,
             ),
-        };
-        let mut e_pi = sim.energies().potential_j;
-        let mut resumed_at = None;
-        if let Some((path, bytes)) = &resume {
-            let err = |source| RunError::Checkpoint {
-                path: path.clone(),
-                source,
-            };
-            let mut r = CheckpointReader::open(bytes, self.scene_hash).map_err(err)?;
-            e_pi = self.load_runner(&mut r, &mut c).map_err(err)?;
-            sim.load_state(&mut r).map_err(err)?;
-            // The stop rule's hold and the history's probes follow the solver's state; a
-            // checkpoint of an older layout, without them, resumes with no hold in progress
-            // and NaN probes in the rows it recorded.
-            if r.remaining() != 0 {
-                self.load_hold(&mut r).map_err(err)?;
-            }
-            if r.remaining() != 0 {
-                self.load_probes(&mut r).map_err(err)?;
-            }
-            if r.remaining() != 0 {
-                return Err(err(CheckpointError::Truncated(format!(
-                    "{} bytes left unread",
-                    r.remaining()
-                ))));
-            }
-            let step = sim.progress().step;
-            resumed_at = Some(step);
-            let mut before = pieces_before(self.dir.read_pieces(), step, self.wall_before_s);
-            let mut this = self.pieces.pop().expect("the runner's own piece");
-            (this.from_step, this.to_step) = (step, step);
-            before.push(this);
-            self.pieces = before;
         }
+    }
+
+    /// Restore the runner (`c`, rows, stop hold, probes) and the solver from the checkpoint
+    /// `bytes` read from `path`, and start this process's piece at its step; returns E_Pi.
+    fn restore<M: Simulation + Checkpoint>(
+        &mut self,
+        sim: &mut M,
+        c: &mut Cadences,
+        path: &Path,
+        bytes: &[u8],
+    ) -> Result<f64, RunError> {
+        let err = |source| RunError::Checkpoint {
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut r = CheckpointReader::open(bytes, self.scene_hash).map_err(err)?;
+        let e_pi = self.load_runner(&mut r, c).map_err(err)?;
+        sim.load_state(&mut r).map_err(err)?;
+        // The stop rule's hold and the history's probes follow the solver's state; a
+        // checkpoint of an older layout, without them, resumes with no hold in progress
+        // and NaN probes in the rows it recorded.
+        if r.remaining() != 0 {
+            self.load_hold(&mut r).map_err(err)?;
+        }
+        if r.remaining() != 0 {
+            self.load_probes(&mut r).map_err(err)?;
+        }
+        if r.remaining() != 0 {
+            return Err(err(CheckpointError::Truncated(format!(
+                "{} bytes left unread",
+                r.remaining()
+            ))));
+        }
+        let step = sim.progress().step;
+        let mut before = pieces_before(self.dir.read_pieces(), step, self.wall_before_s);
+        let mut this = self.pieces.pop().expect("the runner's own piece");
+        (this.from_step, this.to_step) = (step, step);
+        before.push(this);
+        self.pieces = before;
+        Ok(e_pi)
+    }
+
+    /// The progress line on stderr (none with `--quiet`).
+    fn reporter(&self) -> Reporter {
         let shown = Shown {
             kinetic_threshold: self.rule.kinetic_energy_fraction,
             release: matches!(self.scene.wall().motion, WallMotion::Release),
         };
-        let mut reporter = Reporter::new(self.opts.quiet, self.t_f_est_s, shown);
+        Reporter::new(self.opts.quiet, self.t_f_est_s, shown)
+    }
+
+    /// Step until the stop rule, an interrupt or a failure ends the run. Each iteration, in
+    /// this order: interrupt, checkpoint when due, history row when due, stop test, frame
+    /// when due, progress line, one step.
+    fn step_to_stop<M: Simulation + Checkpoint>(
+        &mut self,
+        sim: &mut M,
+        leg: &mut Leg,
+        reporter: &mut Reporter,
+    ) -> Result<Ended, RunError> {
+        let out = self.scene.output();
+        let est = self.scene.estimate();
         // The rest test costs a pass over the particles (energies, wall contact): made every
         // `check_every` steps, at most ~20 000 times over the estimated run, so t_f is
         // resolved to 1/20 000 of it; the limits are tested every step.
-        let check_every = (self.scene.estimate().estimated_steps / 20_000).max(1);
-        let dt_floor = DT_FLOOR_FRACTION * self.scene.estimate().dt_seconds;
-        let interval = (out.checkpoint_interval_s > 0.0)
-            .then(|| Duration::from_secs_f64(out.checkpoint_interval_s));
-        let mut last_checkpoint = Instant::now();
-        let opts = self.opts;
-        let interrupted = || {
-            opts.interrupt
-                .as_ref()
-                .is_some_and(|f| f.load(Ordering::Relaxed))
-        };
-        let (reason, top) = loop {
+        let check_every = (est.estimated_steps / 20_000).max(1);
+        let dt_floor = DT_FLOOR_FRACTION * est.dt_seconds;
+        let mut due = CheckpointsDue::new(out, leg.resumed_at);
+        loop {
             let p = sim.progress();
             // Checkpoints are taken here, before anything of this iteration, so a resumed
             // run re-enters the loop exactly where the checkpoint left it.
-            if interrupted() {
-                let (step, t_s) = (p.step, p.time_s);
+            if self.interrupted() {
                 // The checkpoint before any output: after SIGHUP the terminal may be gone.
-                self.checkpoint(&sim, &c, e_pi, started)?;
-                reporter.finish(&format!("interrupted at step {step}"));
-                return Err(RunError::Interrupted {
-                    step,
-                    t_s,
-                    dir: self.dir.root().to_path_buf(),
-                });
+                self.checkpoint(sim, &leg.cadences, leg.e_pi, leg.started)?;
+                return Ok(Ended::Cut(CutShort::Interrupted(p)));
             }
-            let by_steps = out
-                .checkpoint_every_steps
-                .is_some_and(|n| p.step > 0 && p.step % n == 0);
-            let by_clock = interval.is_some_and(|i| last_checkpoint.elapsed() >= i);
-            if (by_steps || by_clock) && resumed_at != Some(p.step) {
-                self.checkpoint(&sim, &c, e_pi, started)?;
-                last_checkpoint = Instant::now();
+            if due.at(p.step) {
+                self.checkpoint(sim, &leg.cadences, leg.e_pi, leg.started)?;
+                due.taken();
             }
-            let top = (c.probes, self.rows.len(), self.dt_samples.len());
-            if c.probes.due(p.time_s) {
-                self.probe(&sim);
-            }
-            // Contact first: while the wall touches the soil the energies are not needed.
-            let stop = if p.step % check_every != 0 {
-                self.rule.limit_reached(&p)
-            } else if sim.wall_in_contact() {
-                self.rule.wall_in_contact();
-                self.rule.limit_reached(&p)
-            } else {
-                self.rule.check(&p, &sim.energies(), false, e_pi)
+            let top = Top {
+                probes: leg.cadences.probes,
+                rows: self.rows.len(),
+                dt_samples: self.dt_samples.len(),
             };
-            if let Some(reason) = stop {
-                break (reason, top);
+            if leg.cadences.probes.due(p.time_s) {
+                self.probe(sim);
             }
-            if out.frames > 1 && c.frames.due(p.time_s) {
-                self.frame(&sim)?;
+            if let Some(reason) = self.stop_test(sim, &p, check_every, leg.e_pi) {
+                return Ok(Ended::Stopped { reason, top });
+            }
+            if out.frames > 1 && leg.cadences.frames.due(p.time_s) {
+                self.frame(sim)?;
             }
             reporter.update(&p, || {
                 let e = sim.energies();
-                (e.kinetic_j + e.kinetic_rot_j.unwrap_or(0.0)) / e_pi
+                (e.kinetic_j + e.kinetic_rot_j.unwrap_or(0.0)) / leg.e_pi
             });
-            let stepped = sim.step().and_then(|()| time_step_floor(&sim, dt_floor));
+            let stepped = sim.step().and_then(|()| time_step_floor(sim, dt_floor));
             if let Err(err) = stepped {
-                reporter.finish(&format!("failed: {err}"));
-                self.dir.write_history(&self.rows)?;
-                self.dir.write_pvd()?;
-                return Err(err.into());
+                return Ok(Ended::Cut(CutShort::Failed(err)));
             }
+        }
+    }
+
+    /// The stop rule at `p`: the limits every step, the rest test every `check_every` steps.
+    fn stop_test<M: Simulation>(
+        &mut self,
+        sim: &M,
+        p: &Progress,
+        check_every: u64,
+        e_pi: f64,
+    ) -> Option<StopReason> {
+        // Contact first: while the wall touches the soil the energies are not needed.
+        if !p.step.is_multiple_of(check_every) {
+            self.rule.limit_reached(p)
+        } else if sim.wall_in_contact() {
+            self.rule.wall_in_contact();
+            self.rule.limit_reached(p)
+        } else {
+            self.rule.check(p, &sim.energies(), false, e_pi)
+        }
+    }
+
+    /// The stop's checkpoint, as of the top of the last iteration (so that a run killed
+    /// while writing its summary resumes to the same end): without the history row that
+    /// iteration recorded, which is put back after.
+    fn checkpoint_stop<M: Simulation + Checkpoint>(
+        &mut self,
+        sim: &M,
+        leg: &Leg,
+        top: Top,
+    ) -> Result<(), RunError> {
+        let c_top = Cadences {
+            frames: leg.cadences.frames,
+            probes: top.probes,
         };
-        // The stop's checkpoint, as of the top of this last iteration (so that a run killed
-        // while writing its summary resumes to the same end).
-        {
-            let (probes_top, rows_top, dt_top) = top;
-            let c_top = Cadences {
-                frames: c.frames,
-                probes: probes_top,
-            };
-            let (rows_now, dt_now) = (
-                self.rows.split_off(rows_top),
-                self.dt_samples.split_off(dt_top),
-            );
-            if resumed_at != Some(sim.progress().step) {
-                self.checkpoint(&sim, &c_top, e_pi, started)?;
-            }
-            self.rows.extend(rows_now);
-            self.dt_samples.extend(dt_now);
-        }
-        if self.rows.last().map(|r| r.step) != Some(sim.progress().step) {
-            self.probe(&sim);
-        }
-        if out.frames > 0 {
-            self.frame(&sim)?;
-        }
-        let t_f = sim.progress().time_s;
-        self.dir.write_pvd()?;
-        let line = format!(
-            "{} at t = {t_f:.5} s after {} steps",
-            reason.describe(),
-            sim.progress().step
+        let (rows_now, dt_now) = (
+            self.rows.split_off(top.rows),
+            self.dt_samples.split_off(top.dt_samples),
         );
-        reporter.finish(&line);
-        if !reason.is_complete() {
-            self.write_profile(&sim);
-            let p = sim.progress();
-            return Err(RunError::Incomplete {
-                reason,
-                step: p.step,
-                t_s: p.time_s,
-            });
+        if leg.resumed_at != Some(sim.progress().step) {
+            self.checkpoint(sim, &c_top, leg.e_pi, leg.started)?;
         }
-        let elapsed_s = started.elapsed().as_secs_f64();
+        self.rows.extend(rows_now);
+        self.dt_samples.extend(dt_now);
+        Ok(())
+    }
+
+    /// The history row and frame of the stop itself, and the frame index.
+    fn write_last_frame<M: Simulation>(&mut self, sim: &M) -> Result<(), RunError> {
+        if self.rows.last().map(|r| r.step) != Some(sim.progress().step) {
+            self.probe(sim);
+        }
+        if self.scene.output().frames > 0 {
+            self.frame(sim)?;
+        }
+        Ok(self.dir.write_pvd()?)
+    }
+
+    /// A complete run: its piece, summary.json and status.json "complete", in that order.
+    fn complete<M: Simulation>(
+        &mut self,
+        sim: &M,
+        reason: &StopReason,
+        leg: &Leg,
+    ) -> Result<Summary, RunError> {
+        let elapsed_s = leg.started.elapsed().as_secs_f64();
         let wall_s = self.wall_before_s + elapsed_s;
         self.record_piece(sim.progress().step, elapsed_s)?;
-        let summary = self.summarise(&sim, e_pi, wall_s)?;
+        let summary = self.summarise(sim, leg.e_pi, wall_s)?;
         self.dir.write_summary(&summary)?;
         let p = sim.progress();
         self.dir.write_status(&Status::new(
