@@ -126,6 +126,48 @@ pub struct BenchResult {
     pub threads: usize,
 }
 
+/// The bench loop of `talus bench sph|dem`: on a pool of `opts.threads` threads, build the
+/// solver with `setup` (inside the pool, so that the solver is set up as a run sets it up),
+/// take `warm_up` untimed steps, then time `opts.steps` steps. `particles` counts what the
+/// rate is per (soil particles, grains), on the solver after the timed steps.
+pub fn bench_steps<M: Simulation>(
+    method: &'static str,
+    opts: &BenchOptions,
+    warm_up: u64,
+    setup: impl FnOnce() -> Result<M, SetupError> + Send,
+    particles: impl FnOnce(&M) -> usize + Send,
+) -> Result<BenchResult, SetupError> {
+    // rayon reads 0 threads as "all cores": a bench reports the count it ran on.
+    if opts.threads == 0 {
+        return Err(SetupError("threads = 0: expected at least 1 thread".into()));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads)
+        .build()
+        .map_err(|e| SetupError(format!("cannot start {} threads: {e}", opts.threads)))?;
+    pool.install(|| {
+        let mut sim = setup()?;
+        let fail = |e: PhysicsError| SetupError(format!("bench {method}: the run failed: {e}"));
+        for _ in 0..warm_up {
+            sim.step().map_err(fail)?;
+        }
+        let t0 = std::time::Instant::now();
+        for _ in 0..opts.steps {
+            sim.step().map_err(fail)?;
+        }
+        let seconds = t0.elapsed().as_secs_f64();
+        let particles = particles(&sim);
+        Ok(BenchResult {
+            method,
+            particles,
+            steps: opts.steps,
+            seconds,
+            particle_steps_per_second: particles as f64 * opts.steps as f64 / seconds.max(1e-12),
+            threads: opts.threads,
+        })
+    })
+}
+
 pub use crate::output::checkpoint::{CheckpointError, CheckpointReader, CheckpointWriter};
 
 /// A solver whose complete state can be saved and restored, so that a resumed run is

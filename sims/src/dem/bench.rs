@@ -1,7 +1,7 @@
 //! `talus bench dem`: throughput on the settled paper column, with LAMMPS's `in.bench`
 //! contact model (gran/hooke/history: k_n, k_t of Table 1, γ_t = γ_n/2, μ = tan 24°,
 //! e = 0.75; frictional damped floor; frictionless undamped cylinder expanding at
-//! I = 1e-3; dt = t_c/25; no rotational resistance), 1000 untimed steps, then
+//! I = 1e-3; dt = t_c/25; no rotational resistance), [`WARM_UP_STEPS`] untimed steps, then
 //! `steps` timed steps on `threads` threads. Skin 0.05 d (LAMMPS `in.bench` default: 0.2 d):
 //! on this settled column a thinner skin lists fewer pairs for the same rare rebuilds, with
 //! the same bits (the rebuild rule misses no contact); compare LAMMPS with
@@ -15,7 +15,7 @@ use super::lammps;
 use super::packing::Packing;
 use super::scene::{DemScene, RotationalResistance};
 use super::simulation::DemSimulation;
-use crate::sim::{BenchOptions, BenchResult, SetupError, SetupOptions, Simulation};
+use crate::sim::{BenchOptions, BenchResult, SetupError, SetupOptions};
 use std::path::{Path, PathBuf};
 
 /// The settled column's place in the repository, relative to its root.
@@ -116,47 +116,30 @@ pub fn bench(o: &BenchOptions) -> Result<BenchResult, SetupError> {
     bench_on(o, &default_column(o.aspect_ratio)?)
 }
 
+/// Untimed steps before the timed ones, as LAMMPS `in.bench`'s `nwarm`.
+pub const WARM_UP_STEPS: u64 = 1000;
+
 /// Run the benchmark on `column`.
 pub fn bench_on(o: &BenchOptions, column: &BenchColumn) -> Result<BenchResult, SetupError> {
     let s = bench_scene(o.aspect_ratio)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(o.threads.max(1))
-        .build()
-        .map_err(|e| SetupError(format!("thread pool: {e}")))?;
-    pool.install(|| {
-        let mut sim = match column {
-            BenchColumn::File(p) => {
-                let g = lammps::read_data(p)?;
-                let packing = Packing {
-                    pos: g.pos,
-                    radius: g.radius,
-                    from_cache: true,
-                    settle_time_s: 0.0,
-                };
-                DemSimulation::from_packing(&s, packing)?
-            }
-            BenchColumn::Generated => DemSimulation::new(&s, &SetupOptions::default())?,
-        };
-        let fail = |e: crate::sim::PhysicsError| SetupError(format!("bench: {e}"));
-        for _ in 0..1000 {
-            sim.step().map_err(fail)?;
+    let setup = || match column {
+        BenchColumn::File(p) => {
+            let g = lammps::read_data(p)?;
+            let packing = Packing {
+                pos: g.pos,
+                radius: g.radius,
+                from_cache: true,
+                settle_time_s: 0.0,
+            };
+            DemSimulation::from_packing(&s, packing)
         }
-        let t0 = std::time::Instant::now();
-        for _ in 0..o.steps {
-            sim.step().map_err(fail)?;
-        }
-        let seconds = t0.elapsed().as_secs_f64();
+        BenchColumn::Generated => DemSimulation::new(&s, &SetupOptions::default()),
+    };
+    let grains = |sim: &DemSimulation| {
         if std::env::var_os("TALUS_DEM_BENCH_VERBOSE").is_some() {
             eprintln!("pair-list builds: {}", sim.neighbour_builds());
         }
-        let particles = sim.packing_report().grains;
-        Ok(BenchResult {
-            method: "dem",
-            particles,
-            steps: o.steps,
-            seconds,
-            particle_steps_per_second: particles as f64 * o.steps as f64 / seconds,
-            threads: o.threads.max(1),
-        })
-    })
+        sim.packing_report().grains
+    };
+    crate::sim::bench_steps("dem", o, WARM_UP_STEPS, setup, grains)
 }
