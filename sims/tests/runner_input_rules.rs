@@ -221,7 +221,7 @@ rule!(
     "quick-dem-a0.55.toml",
     "wall.u_r_m_per_s=0",
     "0",
-    "a finite number > 0"
+    "a speed > 0 [m/s]"
 );
 
 // [stop] and [output] (shared by both methods: scene::validate_common).

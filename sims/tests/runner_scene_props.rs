@@ -440,7 +440,7 @@ proptest! {
             let Ok(scene) = r else { return Ok(()) };
             let e = scene.estimate();
             prop_assert!(e.estimated_steps <= talus_sims::scene::common::MAX_STEPS);
-            prop_assert!(e.particles <= talus_sims::sph::scene::MAX_PARTICLES);
+            prop_assert!(e.particles <= talus_sims::scene::common::MAX_PARTICLES);
             if e.peak_memory_bytes > RUN_BUDGET_BYTES || e.particles > RUN_BUDGET_PARTICLES {
                 return Ok(());
             }

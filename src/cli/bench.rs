@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use talus_sims::dem::bench::BenchColumn;
+use talus_sims::scene::common::{aspect_ratio_in_range, MAX_ASPECT_RATIO};
 use talus_sims::scene::Method;
 use talus_sims::sim::BenchOptions;
 
@@ -51,8 +52,11 @@ pub fn main(args: Args) -> CliResult {
         Method::Sph => 2.0,
         Method::Dem => 0.55,
     });
-    if !(aspect_ratio > 0.0 && aspect_ratio <= 20.0) {
-        return Err(format!("--aspect {aspect_ratio}: expected a number in (0, 20]").into());
+    if !aspect_ratio_in_range(aspect_ratio) {
+        return Err(format!(
+            "--aspect {aspect_ratio}: expected a number in (0, {MAX_ASPECT_RATIO}]"
+        )
+        .into());
     }
     if args.method == Method::Sph && (args.column.is_some() || args.generated_column) {
         return Err("--column and --generated-column apply to `talus bench dem` only".into());

@@ -7,8 +7,8 @@ use super::contact::linear::{
     contact_duration, damping_ratio_from_restitution, dashpot_coefficient, series_stiffness,
 };
 use crate::scene::common::{
-    check_time_step, CostEstimate, FieldError, GeometrySpec, OutputSpec, SceneHeader, SceneSpec,
-    StopSpec, WallMotion, WallSpec, GRAVITY, MAX_LAYER_TAGS,
+    check_layer_tags, check_time_step, CostEstimate, FieldError, GeometrySpec, OutputSpec,
+    SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec, MAX_PARTICLES,
 };
 use serde::{Deserialize, Serialize};
 
@@ -362,24 +362,16 @@ impl DemScene {
 
     /// (u_r [m/s], I): Eq. 19 with d_p = d unless given; 0 for `release`.
     pub fn wall_speed(&self) -> (f64, f64) {
-        let g = &self.geometry;
+        let (g, w) = (&self.geometry, &self.wall);
         let dp = self.midi_grain_size_m();
-        if self.wall.motion == WallMotion::Release {
-            return (0.0, 0.0);
-        }
-        match self.wall.u_r_m_per_s {
-            Some(u) => (
-                u,
-                talus_theory::midi_number(u, dp, g.r_i_m, g.h_i_m(), GRAVITY),
-            ),
-            None => {
-                let i = self.wall.midi_number.unwrap_or(1e-3);
-                (
-                    talus_theory::wall_speed_from_midi(i, dp, g.r_i_m, g.h_i_m(), GRAVITY),
-                    i,
-                )
-            }
-        }
+        let u = w.speed_m_per_s(g, dp);
+        // I as given where u_r comes from it: reported as written, not through u_r and back.
+        let i = match (w.motion, w.u_r_m_per_s) {
+            (WallMotion::Release, _) => 0.0,
+            (WallMotion::Radial, Some(u)) => g.midi_number(u, dp),
+            (WallMotion::Radial, None) => w.midi_number_or_default(),
+        };
+        (u, i)
     }
 }
 
@@ -426,23 +418,8 @@ impl SceneSpec for DemScene {
             ));
         }
         let g = &self.geometry;
-        if !(g.aspect_ratio > 0.0 && g.aspect_ratio <= 20.0) {
-            return Err(FieldError::new(
-                "geometry.aspect_ratio",
-                g.aspect_ratio,
-                "a number in (0, 20]",
-            ));
-        }
-        positive("geometry.r_i_m", g.r_i_m)?;
-        if let Some(i) = self.wall.midi_number {
-            in_range("wall.midi_number", i, f64::MIN_POSITIVE, 1.0, "I in (0, 1]")?;
-        }
-        if let Some(u) = self.wall.u_r_m_per_s {
-            positive("wall.u_r_m_per_s", u)?;
-        }
-        if let Some(d) = self.wall.midi_grain_size_m {
-            positive("wall.midi_grain_size_m", d)?;
-        }
+        g.check()?;
+        self.wall.check()?;
         let m = &self.material;
         positive("material.diameter_m", m.diameter_m)?;
         if m.diameter_m * 2.0 > g.r_i_m {
@@ -512,15 +489,7 @@ impl SceneSpec for DemScene {
             })?;
         }
         if let Some(l) = self.effects.layer_tags {
-            for (side, n) in [("horizontal", l.horizontal), ("vertical", l.vertical)] {
-                if !(1..=MAX_LAYER_TAGS).contains(&n) {
-                    return Err(FieldError::new(
-                        &format!("effects.layer_tags.{side}"),
-                        n,
-                        &format!("an integer in [1, {MAX_LAYER_TAGS}]"),
-                    ));
-                }
-            }
+            check_layer_tags("effects.layer_tags", l.horizontal, l.vertical)?;
         }
         let p = &self.packing;
         in_range(
@@ -581,11 +550,11 @@ impl SceneSpec for DemScene {
             2.0,
             "a fraction of d in [0.01, 2]",
         )?;
-        if self.particle_count() > 50_000_000 {
+        if self.particle_count() > MAX_PARTICLES {
             return Err(FieldError::new(
                 "material.diameter_m",
                 m.diameter_m,
-                "a size giving at most 5e7 grains",
+                &format!("a size giving at most {MAX_PARTICLES:.0e} grains"),
             ));
         }
         let e = self.estimate();
@@ -658,7 +627,7 @@ impl SceneSpec for DemScene {
             let r_f = g.r_i_m * talus_theory::cone_runout_ratio(g.aspect_ratio, 25.0);
             (r_f - g.r_i_m) / u_r
         } else {
-            3.0 * (g.h_i_m() / GRAVITY).sqrt()
+            g.release_duration_s()
         };
         let steps = (t_f / dt).ceil() as u64;
         CostEstimate {

@@ -80,6 +80,44 @@ impl GeometrySpec {
     pub fn h_i_m(&self) -> f64 {
         self.aspect_ratio * self.r_i_m
     }
+
+    /// The Midi number of Eq. 19, I = u_r d_p / (r_i √(g h_i)), of this column for a wall
+    /// speed `u_r` [m/s] and particle size `d_p` [m].
+    pub fn midi_number(&self, u_r: f64, d_p: f64) -> f64 {
+        talus_theory::midi_number(u_r, d_p, self.r_i_m, self.h_i_m(), GRAVITY)
+    }
+
+    /// How long a released column flows [s]: Lube et al. (2004) report that it stops after
+    /// t_∞ ≈ 3 √(h_i/g). Every method's cost estimate for `release` [U].
+    pub fn release_duration_s(&self) -> f64 {
+        3.0 * (self.h_i_m() / GRAVITY).sqrt()
+    }
+
+    /// Check the ranges of `[geometry]`: a in (0, [`MAX_ASPECT_RATIO`]], r_i > 0.
+    pub fn check(&self) -> Result<(), FieldError> {
+        let a = self.aspect_ratio;
+        if !aspect_ratio_in_range(a) {
+            return Err(FieldError::new(
+                "geometry.aspect_ratio",
+                a,
+                &format!("a number in (0, {MAX_ASPECT_RATIO}]"),
+            ));
+        }
+        let r = self.r_i_m;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(FieldError::new("geometry.r_i_m", r, "a radius > 0 [m]"));
+        }
+        Ok(())
+    }
+}
+
+/// The tallest column a scene (or `talus bench --aspect`) may ask for, a = h_i / r_i (the
+/// paper's go to 5.5).
+pub const MAX_ASPECT_RATIO: f64 = 20.0;
+
+/// Whether `a` is an aspect ratio a scene may have: in (0, [`MAX_ASPECT_RATIO`]].
+pub fn aspect_ratio_in_range(a: f64) -> bool {
+    a > 0.0 && a <= MAX_ASPECT_RATIO
 }
 
 /// How the cylindrical wall moves.
@@ -119,6 +157,66 @@ impl Default for WallSpec {
             u_r_m_per_s: None,
             midi_grain_size_m: None,
         }
+    }
+}
+
+/// I when `[wall]` gives neither a speed nor a Midi number: the paper's quasi-static wall.
+pub const DEFAULT_MIDI_NUMBER: f64 = 1e-3;
+
+impl WallSpec {
+    /// I as given, else [`DEFAULT_MIDI_NUMBER`].
+    pub fn midi_number_or_default(&self) -> f64 {
+        self.midi_number.unwrap_or(DEFAULT_MIDI_NUMBER)
+    }
+
+    /// The wall speed u_r [m/s]: 0 for `release`; `u_r_m_per_s` where given; else Eq. 19
+    /// solved for it, u_r = I r_i √(g h_i) / d_p, at [`Self::midi_number_or_default`] for
+    /// the column `g` and particle size `d_p` [m].
+    pub fn speed_m_per_s(&self, g: &GeometrySpec, d_p: f64) -> f64 {
+        if self.motion == WallMotion::Release {
+            return 0.0;
+        }
+        if let Some(u) = self.u_r_m_per_s {
+            return u;
+        }
+        talus_theory::wall_speed_from_midi(
+            self.midi_number_or_default(),
+            d_p,
+            g.r_i_m,
+            g.h_i_m(),
+            GRAVITY,
+        )
+    }
+
+    /// Check the ranges of `[wall]` every method shares: u_r > 0, I in (0, 1], d_p > 0 (a
+    /// method may bound u_r further before it calls this).
+    pub fn check(&self) -> Result<(), FieldError> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        if let Some(u) = self.u_r_m_per_s {
+            if !pos(u) {
+                return Err(FieldError::new(
+                    "wall.u_r_m_per_s",
+                    u,
+                    "a speed > 0 [m/s] (a wall that does not move never lets the column go; \
+                     wall.motion = \"release\" removes it at t = 0)",
+                ));
+            }
+        }
+        if let Some(i) = self.midi_number {
+            if !(pos(i) && i <= 1.0) {
+                return Err(FieldError::new("wall.midi_number", i, "I in (0, 1]"));
+            }
+        }
+        if let Some(d) = self.midi_grain_size_m {
+            if !pos(d) {
+                return Err(FieldError::new(
+                    "wall.midi_grain_size_m",
+                    d,
+                    "a size > 0 [m]",
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -257,30 +355,7 @@ pub trait SceneSpec: serde::de::DeserializeOwned + Serialize + Clone + Send + Sy
 pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
     let pos = |v: f64| v.is_finite() && v > 0.0;
     let w = s.wall();
-    if let Some(u) = w.u_r_m_per_s {
-        if !pos(u) {
-            return Err(FieldError::new(
-                "wall.u_r_m_per_s",
-                u,
-                "a speed > 0 [m/s] (a wall that does not move never lets the column go; \
-                 wall.motion = \"release\" removes it at t = 0)",
-            ));
-        }
-    }
-    if let Some(i) = w.midi_number {
-        if !(pos(i) && i <= 1.0) {
-            return Err(FieldError::new("wall.midi_number", i, "I in (0, 1]"));
-        }
-    }
-    if let Some(d) = w.midi_grain_size_m {
-        if !pos(d) {
-            return Err(FieldError::new(
-                "wall.midi_grain_size_m",
-                d,
-                "a size > 0 [m]",
-            ));
-        }
-    }
+    w.check()?;
     if let (Some(u), Some(i)) = (w.u_r_m_per_s, w.midi_number) {
         return Err(FieldError::new(
             "wall.u_r_m_per_s",
@@ -398,6 +473,25 @@ pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
 /// more than a frame can show, and small enough that a tag fits any integer column.
 pub const MAX_LAYER_TAGS: u32 = 1000;
 
+/// Check the layer-tag counts of the table `table` (SPH `layers`, DEM `effects.layer_tags`):
+/// each in [1, [`MAX_LAYER_TAGS`]].
+pub fn check_layer_tags(table: &str, horizontal: u32, vertical: u32) -> Result<(), FieldError> {
+    for (side, n) in [("horizontal", horizontal), ("vertical", vertical)] {
+        if !(1..=MAX_LAYER_TAGS).contains(&n) {
+            return Err(FieldError::new(
+                &format!("{table}.{side}"),
+                n,
+                &format!("an integer in [1, {MAX_LAYER_TAGS}]"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Most particles (SPH soil particles, DEM grains) a scene may have; what fits the machine
+/// is `talus check`'s memory estimate.
+pub const MAX_PARTICLES: usize = 50_000_000;
+
 /// Most steps a run may be estimated at (`stop.max_steps` and the estimate itself): far
 /// beyond any run a machine finishes (1e13 steps at 1e4 steps/s are 30 000 years), so a
 /// scene above it has a time step that underflows against its duration.
@@ -420,7 +514,7 @@ pub fn check_time_step(
     let (field, value) = match (dt_ok, wall.u_r_m_per_s) {
         (false, _) => (dt_field, dt_value),
         (true, Some(u)) => ("wall.u_r_m_per_s", u),
-        (true, None) => ("wall.midi_number", wall.midi_number.unwrap_or(1e-3)),
+        (true, None) => ("wall.midi_number", wall.midi_number_or_default()),
     };
     Err(FieldError::new(
         field,
@@ -450,4 +544,32 @@ pub struct CostEstimate {
     pub estimated_particle_steps: f64,
     /// Peak resident memory of the run [bytes] ([`super::limits`]).
     pub peak_memory_bytes: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The wall's speed rule: none for `release`, a given u_r as given, else Eq. 19 at the
+    /// given I or the default, and Eq. 19 back gives that I.
+    #[test]
+    fn wall_speed_is_given_or_from_the_midi_number() {
+        let g = GeometrySpec {
+            aspect_ratio: 0.55,
+            r_i_m: 0.0498,
+        };
+        let d_p = 0.005;
+        let mut w = WallSpec::default();
+        // Eq. 19 by hand at I = 1e-3: u_r = 1e-3 × 0.0498 √(9.81 × 0.02739) / 0.005.
+        let u = w.speed_m_per_s(&g, d_p);
+        assert!((u - 5.1629e-3).abs() < 1e-7, "{u}");
+        assert!((g.midi_number(u, d_p) - DEFAULT_MIDI_NUMBER).abs() < 1e-15);
+        w.midi_number = Some(2e-3);
+        assert!((w.speed_m_per_s(&g, d_p) - 2.0 * u).abs() < 1e-12);
+        w.midi_number = None;
+        w.u_r_m_per_s = Some(0.01);
+        assert_eq!(w.speed_m_per_s(&g, d_p), 0.01);
+        w.motion = WallMotion::Release;
+        assert_eq!(w.speed_m_per_s(&g, d_p), 0.0);
+    }
 }

@@ -5,8 +5,8 @@
 
 use super::{lattice, timestep};
 use crate::scene::common::{
-    check_time_step, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader,
-    SceneSpec, StopSpec, WallMotion, WallSpec, GRAVITY, MAX_LAYER_TAGS,
+    check_layer_tags, check_time_step, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec,
+    SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec, MAX_PARTICLES,
 };
 use crate::scene::limits;
 use serde::{Deserialize, Serialize};
@@ -284,20 +284,8 @@ impl SphScene {
 
     /// u_r [m/s]: given, or from the Midi number (Eq. 19, default I = 1e-3); 0 for release.
     pub fn wall_speed(&self) -> f64 {
-        if self.wall.motion == WallMotion::Release {
-            return 0.0;
-        }
-        if let Some(u) = self.wall.u_r_m_per_s {
-            return u;
-        }
-        let g = &self.geometry;
-        talus_theory::wall_speed_from_midi(
-            self.wall.midi_number.unwrap_or(1e-3),
-            self.midi_grain_size(),
-            g.r_i_m,
-            g.h_i_m(),
-            GRAVITY,
-        )
+        self.wall
+            .speed_m_per_s(&self.geometry, self.midi_grain_size())
     }
 
     /// The time step of Eqs. (16)–(18) at rest ([`timestep::rest_time_step`]) for this
@@ -314,20 +302,10 @@ impl SphScene {
 
     /// I of Eq. (19) for the wall speed actually used.
     pub fn midi_number(&self) -> f64 {
-        let g = &self.geometry;
-        talus_theory::midi_number(
-            self.wall_speed(),
-            self.midi_grain_size(),
-            g.r_i_m,
-            g.h_i_m(),
-            GRAVITY,
-        )
+        self.geometry
+            .midi_number(self.wall_speed(), self.midi_grain_size())
     }
 }
-
-/// Most soil particles a scene may have (the DEM's own bound, `dem::scene`); what fits the
-/// machine is `talus check`'s memory estimate.
-pub const MAX_PARTICLES: usize = 50_000_000;
 
 impl SphScene {
     /// Soil particles of the column ([`lattice::column_count`], saturating).
@@ -369,7 +347,7 @@ impl SphScene {
                 (talus_theory::cone_runout_ratio(a, 25.0) - 1.0) * r_i
                     / self.wall_speed().max(1e-300)
             }
-            WallMotion::Release => 3.0 * (self.geometry.h_i_m() / GRAVITY).sqrt(),
+            WallMotion::Release => self.geometry.release_duration_s(),
         }
     }
 }
@@ -417,19 +395,7 @@ impl SceneSpec for SphScene {
             self.scene.method.as_str(),
             "\"sph\" for an SPH scene",
         )?;
-        let a = g.aspect_ratio;
-        check(
-            a.is_finite() && a > 0.0 && a <= 20.0,
-            "geometry.aspect_ratio",
-            a,
-            "a number in (0, 20]",
-        )?;
-        check(
-            finite_pos(g.r_i_m),
-            "geometry.r_i_m",
-            g.r_i_m,
-            "a radius > 0 [m]",
-        )?;
+        g.check()?;
         let k = m.bulk_modulus_pa;
         check(finite_pos(k), "material.bulk_modulus_pa", k, "K > 0 [Pa]")?;
         let nu = m.poisson_ratio;
@@ -578,18 +544,7 @@ impl SceneSpec for SphScene {
             sk,
             "a number in [0, 1]",
         )?;
-        check(
-            (1..=MAX_LAYER_TAGS).contains(&self.layers.horizontal),
-            "layers.horizontal",
-            self.layers.horizontal,
-            &format!("an integer in [1, {MAX_LAYER_TAGS}]"),
-        )?;
-        check(
-            (1..=MAX_LAYER_TAGS).contains(&self.layers.vertical),
-            "layers.vertical",
-            self.layers.vertical,
-            &format!("an integer in [1, {MAX_LAYER_TAGS}]"),
-        )?;
+        check_layer_tags("layers", self.layers.horizontal, self.layers.vertical)?;
         check(
             !self.effects.plastic_strain || self.effects.plasticity,
             "effects.plastic_strain",
@@ -598,14 +553,6 @@ impl SceneSpec for SphScene {
         )?;
 
         let w = &self.wall;
-        if let Some(i) = w.midi_number {
-            check(
-                finite_pos(i) && i <= 1.0,
-                "wall.midi_number",
-                i,
-                "I in (0, 1]",
-            )?;
-        }
         if let Some(u) = w.u_r_m_per_s {
             check(
                 finite_pos(u) && u <= 10.0,
@@ -614,9 +561,7 @@ impl SceneSpec for SphScene {
                 "u_r in (0, 10] [m/s]",
             )?;
         }
-        if let Some(d) = w.midi_grain_size_m {
-            check(finite_pos(d), "wall.midi_grain_size_m", d, "a size > 0 [m]")?;
-        }
+        w.check()?;
         let s = &self.stop;
         check(
             finite_pos(s.kinetic_energy_fraction) && s.kinetic_energy_fraction < 1.0,
