@@ -19,7 +19,7 @@ fn preset(name: &str) -> DemScene {
 }
 
 /// Ignored by default (a minute or two of CPU, over what a CI test may take). Run with
-/// `cargo test --release -p talus-sims --test dem_acceptance -- --ignored --nocapture`.
+/// `cargo test --release -p talus-sims --test integration dem_acceptance -- --ignored --nocapture`.
 ///
 /// The preset uses rolling friction (μ_r = 0.1) instead of the paper's angular-velocity
 /// factor and its wall is at I = 4e-3; `talus run` of the preset (seed 1, 1 thread): complete

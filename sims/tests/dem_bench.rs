@@ -1,6 +1,6 @@
 //! The DEM bench's column (bench/lammps/) and the bits of its steps. The bench itself, as
 //! `talus bench dem` runs it:
-//!   cargo test --release -p talus-sims --test dem_bench -- --ignored --nocapture
+//!   cargo test --release -p talus-sims --test integration dem_bench -- --ignored --nocapture
 //! Env: DEM_BENCH_STEPS (default 20000), DEM_BENCH_THREADS (default 2), DEM_BENCH_ASPECT (0.55).
 
 use talus_sims::dem::chunks::Chunks;

@@ -1,6 +1,6 @@
 //! Column-level DEM tests: energy conservation, determinism, hard cases, cache.
 
-mod dem_common;
+use crate::dem_common;
 use dem_common::*;
 use talus_sims::dem::DemSimulation;
 use talus_sims::scene::SceneSpec;

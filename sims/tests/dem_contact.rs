@@ -1,6 +1,6 @@
 //! Contact-level verification of the DEM solver against closed-form results.
 
-mod dem_common;
+use crate::dem_common;
 use dem_common::*;
 use talus_sims::dem::contact::linear::{
     contact_duration, damping_ratio_from_restitution, dashpot_coefficient,

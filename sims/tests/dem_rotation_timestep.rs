@@ -2,7 +2,7 @@
 //! factor per step, it does. A small release collapse (about 440 grains, d = 1 mm, r_i = 5 mm,
 //! a = 1), poured once per seed, collapses for 0.12 s at Δt and at Δt/2.
 
-mod dem_common;
+use crate::dem_common;
 use dem_common::*;
 use talus_sims::dem::packing::{pluviate, Packing};
 use talus_sims::dem::{DemScene, DemSimulation};

@@ -3,7 +3,7 @@
 //! (the default) and ASCII frames; frames.pvd's timesteps in seconds, equal to each frame's
 //! `TimeValue`; and the walls series (floor polygon, cylinder quads at the wall's radius).
 
-mod runner_support;
+use crate::runner_support;
 
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 //! failure. The toy solver makes these fast; SPH and DEM repeat the bitwise checks with 1,
 //! 2 and 4 threads and across a resume.
 
-mod runner_support;
+use crate::runner_support;
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;

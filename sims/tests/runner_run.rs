@@ -1,7 +1,7 @@
 //! `run_scene` end to end on the toy scene: files, numbers against the known lattice cone,
 //! determinism across thread counts, failures recorded in status.json.
 
-mod runner_support;
+use crate::runner_support;
 
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Scene loading: every error names the file, the line and column (or the `--set`), the
 //! dotted field, the value and the valid range.
 
-mod runner_support;
+use crate::runner_support;
 
 use std::path::{Path, PathBuf};
 
@@ -198,6 +198,6 @@ fn a_set_that_breaks_a_cross_field_range_is_named_with_the_field_it_breaks() {
     assert_eq!(kind, SceneErrorKind::Invalid);
     assert_eq!(
         msg,
-        format!("{}:18:1: --set geometry.r_i_m=0.005: material.spacing_m = 0.0025: expected a length in (0, r_i/4]", p.display())
+        format!("{}:18:1: --set geometry.r_i_m=0.005: material.spacing_m = 0.0025: expected a length in [r_i/40, r_i/4]", p.display())
     );
 }

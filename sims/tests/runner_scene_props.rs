@@ -4,9 +4,9 @@
 //! truncated, extended) are refused or loaded, never a panic.
 //!
 //! CI runs `TALUS_FUZZ_CASES` (default 300) cases per property; a long run outside CI:
-//! `TALUS_FUZZ_CASES=100000 cargo test --release -p talus-sims --test runner_scene_props`.
+//! `TALUS_FUZZ_CASES=100000 cargo test --release -p talus-sims --test integration runner_scene_props`.
 
-mod runner_support;
+use crate::runner_support;
 
 use std::path::Path;
 

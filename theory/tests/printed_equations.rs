@@ -2,7 +2,7 @@
 //! These tests are the evidence for the discrepancy table in `theory/README.md`: a printed form
 //! that is right agrees with the quadrature to 1e-9; one with a slip misses it by more than 1 %.
 
-mod common;
+use crate::common;
 
 use common::{deposit_over_z, rel};
 use talus_theory::predict;

@@ -1,6 +1,6 @@
 //! Property tests over α_r ∈ [5°, 60°], a ∈ [0.01, 50], plus the whole valid domain.
 
-mod common;
+use crate::common;
 
 use proptest::prelude::*;
 use std::f64::consts::PI;

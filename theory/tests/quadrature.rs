@@ -1,7 +1,7 @@
 //! The closed forms against an independent quadrature of the deposit shape, to 1e-9 relative,
 //! on the grid a ∈ {0.3, 0.55, 0.81, 1, 2, 5.5} × α_r ∈ {20°, 25°, 30°}.
 
-mod common;
+use crate::common;
 
 use common::{deposit_over_r, deposit_over_z, rel, Deposit};
 use talus_theory::{energy, predict, regime::Regime, volume};

@@ -111,11 +111,13 @@ impl SceneSpec for ToyScene {
             "a number in (0, 20]",
         )?;
         range("geometry.r_i_m", g.r_i_m, g.r_i_m > 0.0, "a length > 0 m")?;
+        // The estimate counts the lattice cell by cell: bounding r_i / spacing bounds its
+        // cost (at most ~4e6 cells at a = 20), so that validation cannot hang.
         range(
             "material.spacing_m",
             m.spacing_m,
-            m.spacing_m > 0.0 && m.spacing_m <= g.r_i_m / 4.0,
-            "a length in (0, r_i/4]",
+            m.spacing_m >= g.r_i_m / 40.0 && m.spacing_m <= g.r_i_m / 4.0,
+            "a length in [r_i/40, r_i/4]",
         )?;
         range(
             "material.repose_deg",

@@ -1,0 +1,5 @@
+//! The integration tests of this crate, one module a file, built as one test binary
+//! (one link instead of one per file).
+
+mod docs_results;
+mod fits;
