@@ -43,7 +43,8 @@ pub enum RotationalResistance {
     /// sds k_roll gamma_roll mu_roll`). The torque is μ_r R_eff F_n in steady rolling, as
     /// `rolling_friction`'s, and below that the contact holds elastically. Its stiffness is
     /// `stiffness_ratio` × the contact's k_n (default 1), its dashpot `damping_ratio` × the
-    /// critical value of the rolling mode (default 1).
+    /// critical value of the rolling mode (default 1). It resists rolling only: a spin about
+    /// the contact normal (twist) is not slowed, as in LAMMPS without a `twisting` model.
     RollingSpringDashpot {
         coefficient: f64,
         #[serde(default = "one", skip_serializing_if = "is_one")]
