@@ -9,9 +9,10 @@
 //! number of parts or threads: the bits do not depend on them.
 //!
 //! Const generics choose, once per step, what the loops do: `ROT` (some contact can exert
-//! a torque), `HIST` (tangential springs on), `TANG` / `ROLL` (the grain law has springs /
-//! a rolling torque), `ETA` (one dashpot coefficient for every pair), `KICK` (the gather
-//! also integrates); an effect that is off costs no branch and no memory in the loops.
+//! a torque), `HIST` (tangential springs on), `TANG` / `ROLL` / `SPRING` (the grain law has
+//! springs / a rolling torque / the rolling spring–dashpot), `ETA` (one dashpot coefficient
+//! for every pair), `KICK` (the gather also integrates); an effect that is off costs no
+//! branch and no memory in the loops.
 
 use super::contact::law::ResolvedLaw;
 use super::contact::{tangential_torque, ContactKinematics, ContactLaw, RollingModel};

@@ -9,7 +9,8 @@ use super::{
 };
 use crate::dem::vec3::{add, cross, dot, norm2, scale, sub, V3};
 
-/// Resolved grain–grain law.
+/// A [`ContactLaw`] resolved for evaluation: the grain–grain law once per solver, each wall's
+/// once per force pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResolvedLaw {
     /// Normal stiffness k_n [N/m].
@@ -123,7 +124,7 @@ impl ResolvedLaw {
     /// vectorised batch ([`crate::dem::pair_batch`]) once per lane, the walls through
     /// [`ContactLaw::evaluate`].
     ///
-    /// Its two conditionals are selects between values that are both computed (no early
+    /// Its conditionals are selects between values that are both computed (no early
     /// return, no branch around arithmetic), so that the batch's loop over lanes vectorises;
     /// a select picks the same bits as the branch it stands for.
     ///
