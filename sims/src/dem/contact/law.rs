@@ -369,7 +369,7 @@ mod tests {
         };
         let p = ResolvedLaw::new(&l, 1e-3, Some(1.0));
         let (n, w) = ([0.0, 0.0, -1.0], [0.0, 2.0, 0.0]);
-        let eval = |p: &ResolvedLaw, x: &mut V3| {
+        let eval = |p: &ResolvedLaw, x: &mut V3, w: V3| {
             let mut h = [0.0; 3];
             p.evaluate::<true, true, true>(
                 n,
@@ -385,7 +385,7 @@ mod tests {
             )
         };
         let mut x = [0.0; 3];
-        let t = eval(&p, &mut x).rolling_torque;
+        let t = eval(&p, &mut x, w).rolling_torque;
         // F_r = (−0.3, 0, 0); R_eff F_r × n = 0.5 (−0.3 x̂ × −ẑ) = 0.5 × (0, −0.3, 0).
         assert!(
             (t[1] + 0.15).abs() < 1e-15 && t[0] == 0.0 && t[2] == 0.0,
@@ -393,8 +393,8 @@ mod tests {
         );
         let gamma = 40f64.sqrt();
         assert!((x[0] - (0.3 - gamma) / 100.0).abs() < 1e-15, "{x:?}");
-        // Undamped, from a stored ξ = (2e-3, 0, 0): ξ → 3e-3, F_r = −0.3 + … below a cap of
-        // 0.5: the spring force −k_r ξ = −0.3 exactly, torque (0, −0.15, 0).
+        // Undamped, from a stored ξ = (2e-3, 0, 0): ξ → 3e-3 and F_r = −k_r ξ = −0.3, below the
+        // cap of 0.5: torque (0, −0.15, 0).
         let undamped = ContactLaw {
             rolling: RollingModel::SpringDashpot {
                 mu_r: 0.5,
@@ -405,25 +405,12 @@ mod tests {
         };
         let p = ResolvedLaw::new(&undamped, 1e-3, Some(1.0));
         let mut x = [2e-3, 0.0, 0.0];
-        let t = eval(&p, &mut x).rolling_torque;
+        let t = eval(&p, &mut x, w).rolling_torque;
         assert!((x[0] - 3e-3).abs() < 1e-18, "{x:?}");
         assert!((t[1] + 0.15).abs() < 1e-15, "{t:?}");
         // A stored ξ with a normal part is turned into the tangent plane, keeping |ξ|.
         let mut x = [3e-3, 0.0, 4e-3];
-        let stop = [0.0; 3];
-        let mut h = [0.0; 3];
-        p.evaluate::<true, true, true>(
-            n,
-            0.01,
-            [0.0; 3],
-            (0.0, 0.0),
-            1e-3,
-            &mut h,
-            &mut x,
-            stop,
-            0.5,
-            10.0,
-        );
+        eval(&p, &mut x, [0.0; 3]);
         assert!((x[0] - 5e-3).abs() < 1e-18 && x[2] == 0.0, "{x:?}");
     }
 }
