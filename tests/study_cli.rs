@@ -101,3 +101,91 @@ fn an_invalid_point_is_named_before_any_run() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out.join("runs").exists());
 }
+
+/// `talus study choices` on the quick released column, friction 20° and 40° around the
+/// scene's 30°: each value is one `talus run` with its `--set`, the scene's own value is the
+/// base run, and the table carries the physics: a steeper deposit, higher and shorter, with
+/// more friction (Lube et al. 2004: the deposit scales with the friction angle).
+#[test]
+fn a_choice_study_runs_each_value_once_and_tables_it_against_the_scene() {
+    let dir = std::env::temp_dir().join(format!("talus-study-choices-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/quick-sph-release-a2.toml"
+    );
+    let out = dir.join("out");
+    let r = talus(&[
+        "study",
+        "choices",
+        "--scene",
+        scene,
+        "--out",
+        out.to_str().unwrap(),
+        "--choice",
+        "material.friction_deg=20,30,40",
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(err.contains("study: 3 runs (1 choices)"), "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("choices.json")).unwrap()).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    let row = |v: &str| rows.iter().find(|r| r["value"] == v).unwrap();
+    let alpha = |v: &str| row(v)["deposit"]["repose_angle_deg"].as_f64().unwrap();
+    let h = |v: &str| row(v)["deposit"]["h_f_over_r_i"].as_f64().unwrap();
+    let runout = |v: &str| row(v)["deposit"]["runout_ratio"].as_f64().unwrap();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(row("30.0")["point"], "base");
+    assert!(alpha("20") < alpha("30.0") && alpha("30.0") < alpha("40"));
+    assert!(h("20") < h("30.0") && h("30.0") < h("40"));
+    assert!(runout("20") > runout("30.0") && runout("30.0") > runout("40"));
+    let d = row("40")["minus_base"]["repose_angle_deg"]
+        .as_f64()
+        .unwrap();
+    assert!((d - (alpha("40") - alpha("30.0"))).abs() < 1e-12);
+    let md = std::fs::read_to_string(out.join("choices.md")).unwrap();
+    assert!(
+        md.contains("--choice material.friction_deg=20,30,40"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| `material.friction_deg` | 30.0 (scene) |"),
+        "{md}"
+    );
+    assert_eq!(String::from_utf8_lossy(&r.stdout), md);
+}
+
+#[test]
+fn bad_choices_name_the_problem_and_run_nothing() {
+    let dir = std::env::temp_dir().join(format!("talus-study-choices-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let s = scene(&dir);
+    let out = dir.join("out");
+    for (choice, says) in [
+        (
+            "numerics.viscosity_alpha",
+            "--choice numerics.viscosity_alpha: expected KEY=v1",
+        ),
+        ("numerics.viscosity_alpha=-1", "numerics.viscosity_alpha"),
+        ("numerics.no_such_key=1", "no_such_key"),
+    ] {
+        let r = talus(&[
+            "study",
+            "choices",
+            "--scene",
+            s.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--choice",
+            choice,
+        ]);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(1), "{choice}: {err}");
+        assert!(
+            err.contains(says) && !err.contains("panicked"),
+            "{choice}: {err}"
+        );
+        assert!(!out.join("runs").exists(), "{choice}");
+    }
+}

@@ -92,7 +92,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 }
 
 fn run(plan: &Plan, out: &Path, runner: &Fake) -> study::Study {
-    let runs = study::execute(plan, SCENE, out, 2, runner, &mut |_| {}).unwrap();
+    let runs = study::execute(&plan.points, SCENE, out, 2, runner, &mut |_| {}).unwrap();
     study::analyse("fake", plan, &runs, Tolerance::default())
 }
 
@@ -208,7 +208,7 @@ fn wall_speed_claim_is_tested_from_the_numbers() {
     // An effect above I = 1e-4: h_f at 1e-3 is 2·(1e-3 − 2.5e-4) = 0.0015 above h_f at
     // 2.5e-4 (0.5099), i.e. 0.29 %: within the default 2 %, outside a 0.1 % tolerance.
     let out = tmp("claim-no");
-    let runs = study::execute(&plan, SCENE, &out, 1, &fake(1e-4), &mut |_| {}).unwrap();
+    let runs = study::execute(&plan.points, SCENE, &out, 1, &fake(1e-4), &mut |_| {}).unwrap();
     let s = study::analyse("fake", &plan, &runs, Tolerance::default());
     assert_eq!(s.wall_speed_claim.independent, Some(true));
     let s = study::analyse(

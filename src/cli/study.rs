@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use talus_reports::study::{self, PointRunner};
 
-use talus_sims::scene::SceneSource;
+use talus_sims::scene::reference::reference;
+use talus_sims::scene::{Method, SceneSource};
 
 use super::check::dispatch;
 use super::spawn::{print_event, TalusProcess};
@@ -24,6 +25,30 @@ pub enum Kind {
     /// Sweep resolution, wall speed, stiffness and time step one at a time around a scene and
     /// write study.json, pareto.svg and index.html: error against wall-clock seconds.
     Accuracy(AccuracyArgs),
+    /// Run the scene once for each value of the modelling choices it leaves open (any scene
+    /// key, one choice at a time) and write choices.json and choices.md: each value's
+    /// deposit, its difference from the scene's own run, and its cost.
+    Choices(ChoicesArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ChoicesArgs {
+    /// The scene (its own values are the `base` run).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: PathBuf,
+    /// Output directory: runs/, scenes/, logs/, choices.json, choices.md.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// A scene key and the values to try, repeatable, e.g. numerics.viscosity_alpha=0.1,0.5
+    /// or numerics.wall_stress=geostatic,evolving (values as `talus run --set` takes them).
+    #[arg(long = "choice", value_name = "KEY=v1,v2,...", required = true)]
+    pub choices: Vec<String>,
+    /// A scene override for every run, the base included (as `talus run --set`), repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Runs at a time; each gets (available cores / N) threads, at least 1.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub jobs: u32,
 }
 
 #[derive(clap::Args, Debug)]
@@ -53,9 +78,8 @@ pub struct AccuracyArgs {
 
 /// Every point's scene validated before any run (the base may take hours): all the
 /// invalid ones are named at once.
-fn validate_points(plan: &study::Plan, text: &str, scene: &Path) -> CliResult {
-    let errors: Vec<String> = plan
-        .points
+fn validate_points(points: &[study::plan::Point], text: &str, scene: &Path) -> CliResult {
+    let errors: Vec<String> = points
         .iter()
         .filter_map(|p| {
             let source = SceneSource::from_text(scene, text.to_string(), &p.sets);
@@ -71,7 +95,7 @@ fn validate_points(plan: &study::Plan, text: &str, scene: &Path) -> CliResult {
     Err(format!(
         "{} of {} study points are invalid, nothing was run:\n  {}",
         errors.len(),
-        plan.points.len(),
+        points.len(),
         errors.join("\n  ")
     )
     .into())
@@ -86,8 +110,47 @@ impl PointRunner for ProcessRunner {
     }
 }
 
+/// Validate every point, then run them `jobs` at a time into `out/runs/NAME`, after a
+/// line that says what (`what`, then `notes`); one summary or failure per point.
+fn run_points(
+    points: &[study::plan::Point],
+    text: &str,
+    scene: &Path,
+    out: &Path,
+    jobs: u32,
+    what: &str,
+    notes: &[String],
+) -> Result<Vec<Result<talus_reports::records::Summary, String>>, Box<dyn std::error::Error>> {
+    validate_points(points, text, scene)?;
+    let parallel = jobs as usize;
+    let runner = ProcessRunner(TalusProcess::for_jobs(parallel)?);
+    talus_sims::note!(
+        "study: {what} of {}, {parallel} at a time, {} threads each, into {}",
+        scene.display(),
+        runner.0.threads,
+        out.join("runs").display()
+    );
+    for n in notes {
+        talus_sims::note!("{n}");
+    }
+    Ok(study::execute(
+        points,
+        text,
+        out,
+        parallel,
+        &runner,
+        &mut print_event,
+    )?)
+}
+
 pub fn main(args: Args) -> CliResult {
-    let Kind::Accuracy(a) = args.study;
+    match args.study {
+        Kind::Accuracy(a) => accuracy(a),
+        Kind::Choices(a) => choices(a),
+    }
+}
+
+fn accuracy(a: AccuracyArgs) -> CliResult {
     let text = std::fs::read_to_string(&a.scene)
         .map_err(|e| format!("{}: cannot read: {e}", a.scene.display()))?;
     let requested = a
@@ -97,21 +160,9 @@ pub fn main(args: Args) -> CliResult {
         .collect::<Result<Vec<_>, _>>()?;
     let tolerance = study::parse_tolerance(&a.tolerance)?;
     let plan = study::Plan::new(&text, &a.scene, &requested)?;
-    validate_points(&plan, &text, &a.scene)?;
-    let parallel = a.jobs as usize;
-    let runner = ProcessRunner(TalusProcess::for_jobs(parallel)?);
-    talus_sims::note!(
-        "study: {} points ({} knobs) of {}, {parallel} at a time, {} threads each, into {}",
-        plan.points.len(),
-        plan.sweeps.len(),
-        a.scene.display(),
-        runner.0.threads,
-        a.out.join("runs").display()
-    );
-    for n in &plan.notes {
-        talus_sims::note!("  note: {n}");
-    }
-    let runs = study::execute(&plan, &text, &a.out, parallel, &runner, &mut print_event)?;
+    let what = format!("{} points ({} knobs)", plan.points.len(), plan.sweeps.len());
+    let notes: Vec<String> = plan.notes.iter().map(|n| format!("  note: {n}")).collect();
+    let runs = run_points(&plan.points, &text, &a.scene, &a.out, a.jobs, &what, &notes)?;
     let failed = runs.iter().filter(|r| r.is_err()).count();
     if failed == runs.len() {
         let why = runs
@@ -138,6 +189,57 @@ pub fn main(args: Args) -> CliResult {
             "{failed} of {} points did not complete (marked in {})",
             runs.len(),
             o.index_html.display()
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The value a scene of `method` has when it leaves `key` out, from the scene reference
+/// (`talus scene --reference`): `None` for a required key or an optional one left unset.
+fn default_of(method: Method, key: &str) -> Option<toml::Value> {
+    let doc = reference(method).into_iter().find(|d| d.key == key)?;
+    format!("v = {}", doc.default)
+        .parse::<toml::Table>()
+        .ok()?
+        .remove("v")
+}
+
+fn choices(a: ChoicesArgs) -> CliResult {
+    let text = std::fs::read_to_string(&a.scene)
+        .map_err(|e| format!("{}: cannot read: {e}", a.scene.display()))?;
+    let method = SceneSource::from_text(&a.scene, text.clone(), &a.sets)?.method()?;
+    let choices = a
+        .choices
+        .iter()
+        .map(|c| study::choices::parse_choice_arg(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let plan = study::choices::ChoicePlan::new(&text, &a.scene, &a.sets, &choices, &|k| {
+        default_of(method, k)
+    })?;
+    let what = format!("{} runs ({} choices)", plan.points.len(), choices.len());
+    let runs = run_points(&plan.points, &text, &a.scene, &a.out, a.jobs, &what, &[])?;
+    let failed = runs.iter().filter(|r| r.is_err()).count();
+    let name = a
+        .scene
+        .file_stem()
+        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let mut command = format!("talus study choices --scene {}", a.scene.display());
+    for s in &a.sets {
+        command += &format!(" --set {s}");
+    }
+    for c in &a.choices {
+        command += &format!(" --choice {c}");
+    }
+    command += &format!(" --out {}", a.out.display());
+    let s = study::choices::analyse(&name, &command, &plan, &runs);
+    let md = study::choices::write(&s, &a.out)?;
+    print!("{}", study::choices::markdown(&s));
+    if failed > 0 {
+        return Err(format!(
+            "{failed} of {} runs did not complete (marked in {})",
+            runs.len(),
+            md.display()
         )
         .into());
     }

@@ -8,6 +8,9 @@ pub enum StudyError {
     /// A `--knob` argument that does not parse.
     #[error("--knob {arg}: {why}")]
     Knob { arg: String, why: String },
+    /// A `--choice` argument that does not parse.
+    #[error("--choice {arg}: {why}")]
+    Choice { arg: String, why: String },
     /// A `--tolerance` argument that does not parse.
     #[error("--tolerance {arg}: {why}")]
     Tolerance { arg: String, why: String },

@@ -10,6 +10,7 @@
 //! and `index.html` ([`html`]).
 
 pub mod analysis;
+pub mod choices;
 pub mod error;
 pub mod figure;
 pub mod html;
@@ -51,18 +52,17 @@ impl Runner for WithSets<'_> {
     }
 }
 
-/// Run every point of `plan` into `out/runs/NAME` (`parallel` at a time, complete runs
+/// Run every point into `out/runs/NAME` (`parallel` at a time, complete runs
 /// skipped) and read back each summary, `Err(reason)` where a point did not complete.
 pub fn execute(
-    plan: &Plan,
+    points: &[plan::Point],
     scene_text: &str,
     out: &Path,
     parallel: usize,
     runner: &dyn PointRunner,
     on_event: &mut dyn FnMut(&Event),
 ) -> Result<Vec<Result<crate::records::Summary, String>>, StudyError> {
-    let jobs: Vec<Job> = plan
-        .points
+    let jobs: Vec<Job> = points
         .iter()
         .map(|p| Job {
             name: p.name.clone(),
@@ -70,8 +70,7 @@ pub fn execute(
         })
         .collect();
     let adapter = WithSets {
-        sets: plan
-            .points
+        sets: points
             .iter()
             .map(|p| (p.name.clone(), p.sets.clone()))
             .collect(),
@@ -95,26 +94,28 @@ pub struct StudyOutputs {
     pub index_html: PathBuf,
 }
 
-/// Write `study.json`, `pareto.svg` and `index.html` into `out`.
-pub fn write(study: &Study, out: &Path) -> Result<StudyOutputs, StudyError> {
-    let put = |name: &str, text: String| {
-        let path = out.join(name);
-        std::fs::write(&path, text).map_err(|source| StudyError::Write {
-            path: path.clone(),
-            source,
-        })?;
-        Ok::<_, StudyError>(path)
-    };
+/// Write `text` to `out/name` (making `out`), returning the path.
+pub(crate) fn put(out: &Path, name: &str, text: String) -> Result<PathBuf, StudyError> {
     std::fs::create_dir_all(out).map_err(|source| StudyError::Write {
         path: out.to_path_buf(),
         source,
     })?;
+    let path = out.join(name);
+    std::fs::write(&path, text).map_err(|source| StudyError::Write {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
+
+/// Write `study.json`, `pareto.svg` and `index.html` into `out`.
+pub fn write(study: &Study, out: &Path) -> Result<StudyOutputs, StudyError> {
     let json = serde_json::to_string_pretty(study).expect("a study serialises") + "\n";
     let svg = figure::render(study)?;
     Ok(StudyOutputs {
-        study_json: put("study.json", json)?,
-        index_html: put("index.html", html::render(study, &svg))?,
-        pareto_svg: put("pareto.svg", svg)?,
+        study_json: put(out, "study.json", json)?,
+        index_html: put(out, "index.html", html::render(study, &svg))?,
+        pareto_svg: put(out, "pareto.svg", svg)?,
     })
 }
 

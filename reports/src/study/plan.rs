@@ -61,7 +61,15 @@ fn field_default(method: Method, path: &str) -> Option<f64> {
     })
 }
 
-fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
+/// A slower wall needs proportionally longer to leave the deposit: a scene's own safety
+/// limit `stop.max_time_s` (sized for its own Midi number `base`) is stretched by base / I
+/// for a slower `midi`, or the slow runs would all end at the limit, not at rest.
+pub(super) fn stretched_time_limit(table: &toml::Table, base: f64, midi: f64) -> Option<String> {
+    let t = lookup(table, "stop.max_time_s")?.as_float()?;
+    (midi < base).then(|| format!("stop.max_time_s={}", fmt(t * base / midi)))
+}
+
+pub(super) fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
     let mut parts = path.split('.');
     let mut v = table.get(parts.next()?)?;
     for p in parts {
@@ -201,13 +209,8 @@ impl Plan {
                     })
                     .collect::<Result<Vec<_>, StudyError>>()?;
                 let mut sets = sets;
-                // A slower wall needs proportionally longer to leave the deposit: a scene's own
-                // safety limit (sized for its own wall speed) is stretched by I_base / I, or
-                // the slow points would all end at the limit, not at rest.
-                if knob == Knob::WallSpeed && v < base_value {
-                    if let Some(t) = lookup(&table, "stop.max_time_s").and_then(|t| t.as_float()) {
-                        sets.push(format!("stop.max_time_s={}", fmt(t * base_value / v)));
-                    }
+                if knob == Knob::WallSpeed {
+                    sets.extend(stretched_time_limit(&table, base_value, v));
                 }
                 let name = format!("{}_{}", knob.name(), fmt(v));
                 names.push(name.clone());

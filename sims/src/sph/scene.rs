@@ -190,6 +190,10 @@ pub struct NumericsSpec {
     /// like soil). Default "geostatic".
     #[serde(skip_serializing_if = "is_geostatic_wall")]
     pub wall_stress: WallStress,
+    /// Friction angle of the hard floor under the ghost layer [°], in [0, 89]
+    /// (`sph/floor_contact.rs`); default the soil's φ: a rough floor fails in the soil next
+    /// to it. 0 is a frictionless floor, on which unconfined toe particles slide freely.
+    pub floor_friction_deg: Option<f64>,
     /// Neighbour-list skin / Δx, in [0, 1]: the list is rebuilt when a particle has moved
     /// half the skin.
     pub skin_over_dx: f64,
@@ -213,6 +217,7 @@ impl Default for NumericsSpec {
             settle_damping_per_s: 0.0,
             wall_layers: None,
             wall_stress: WallStress::Geostatic,
+            floor_friction_deg: None,
             skin_over_dx: 0.2,
         }
     }
@@ -275,6 +280,15 @@ impl SphScene {
         self.numerics
             .k0
             .unwrap_or(1.0 - self.material.friction_deg.to_radians().sin())
+    }
+
+    /// The floor's Coulomb coefficient μ = tan(`numerics.floor_friction_deg`, default φ).
+    pub fn floor_friction(&self) -> f64 {
+        self.numerics
+            .floor_friction_deg
+            .unwrap_or(self.material.friction_deg)
+            .to_radians()
+            .tan()
     }
 
     /// Eq. (19) particle size d_p [m]: `wall.midi_grain_size_m`, else Δx.
@@ -537,6 +551,14 @@ impl SceneSpec for SphScene {
                 "an integer in [1, 8]",
             )?;
         }
+        if let Some(ff) = n.floor_friction_deg {
+            check(
+                (0.0..=89.0).contains(&ff),
+                "numerics.floor_friction_deg",
+                ff,
+                "an angle in [0, 89] degrees",
+            )?;
+        }
         let sk = n.skin_over_dx;
         check(
             (0.0..=1.0).contains(&sk),
@@ -646,6 +668,30 @@ mod tests {
         assert!((s.material.sound_speed() - 72.42).abs() < 0.01);
         let dt = s.rest_time_step();
         assert!((dt - 1.657e-5).abs() < 0.001e-5, "{dt}");
+    }
+
+    /// The floor's μ is tan φ of the soil unless `numerics.floor_friction_deg` gives its own
+    /// angle (0: frictionless); outside [0, 89]° the key is refused by name.
+    #[test]
+    fn floor_friction_defaults_to_the_soils_and_is_range_checked() {
+        let read = |extra: &str| {
+            let text = format!("{}[numerics]\n{extra}", minimal_scene(Method::Sph));
+            SceneSource::from_text(Path::new("f.toml"), text, &[])
+                .and_then(|s| s.scene::<SphScene>())
+        };
+        let phi = read("").unwrap();
+        assert_eq!(phi.floor_friction(), 30f64.to_radians().tan());
+        assert_eq!(
+            read("floor_friction_deg = 0").unwrap().floor_friction(),
+            0.0
+        );
+        let f = read("floor_friction_deg = 20.0").unwrap().floor_friction();
+        assert!((f - 0.36397023426620234).abs() < 1e-15, "{f}");
+        let e = read("floor_friction_deg = 90.0").unwrap_err().to_string();
+        assert!(
+            e.contains("numerics.floor_friction_deg") && e.contains("[0, 89]"),
+            "{e}"
+        );
     }
 
     /// SPH has no `effects.energy`: the runner always keeps the soil's energy, which the stop

@@ -244,7 +244,7 @@ impl SphSimulation {
             touching: false,
             domain_radius: 4.0 * r_final.max(g.r_i_m) + g.h_i_m() * 4.0,
             floor: true,
-            floor_mu: m.friction_deg.to_radians().tan(),
+            floor_mu: scene.floor_friction(),
         };
         sim.rebuild();
         sim.evaluate_rates();
