@@ -59,8 +59,9 @@ pub struct AccuracyArgs {
     /// Output directory: runs/, scenes/, logs/, study.json, pareto.svg, index.html.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// A knob and its values, repeatable: resolution=Δx or grain diameter [m],
-    /// wall_speed=Midi numbers, stiffness=scale factors, dt_factor=time-step factors.
+    /// A knob and its values, repeatable: resolution=Δx or grain diameter [m] (the wall
+    /// keeps the scene's speed), wall_speed=Midi numbers, stiffness=scale factors,
+    /// dt_factor=time-step factors.
     /// Without any, every knob on its default grid around the scene.
     #[arg(long = "knob", value_name = "NAME=v1,v2,...")]
     pub knobs: Vec<String>,

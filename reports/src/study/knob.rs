@@ -11,7 +11,8 @@ use crate::records::Method;
 #[serde(rename_all = "snake_case")]
 pub enum Knob {
     /// SPH particle spacing Δx [m] (`numerics.dx_m`); DEM grain diameter [m] at fixed r_i
-    /// (`material.diameter_m`). Smaller is more accurate.
+    /// (`material.diameter_m`). Smaller is more accurate. The wall keeps the scene's speed
+    /// (Eq. 19's d_p stays the scene's, `plan::pinned_wall_speed`).
     Resolution,
     /// Midi number I of Eq. 19 (`wall.midi_number`). Slower (smaller) is more accurate.
     WallSpeed,

@@ -69,6 +69,17 @@ pub(super) fn stretched_time_limit(table: &toml::Table, base: f64, midi: f64) ->
     (midi < base).then(|| format!("stop.max_time_s={}", fmt(t * base / midi)))
 }
 
+/// Eq. 19's particle size d_p defaults to the resolution (SPH Δx, DEM grain diameter), so a
+/// finer point would also get a proportionally faster wall. A resolution point keeps the
+/// scene's own wall speed: d_p is pinned at the scene's `base` resolution, unless the scene
+/// gives d_p or u_r itself (or releases the wall).
+fn pinned_wall_speed(table: &toml::Table, base: f64) -> Option<String> {
+    let set = |k: &str| lookup(table, k).is_some();
+    let release = lookup(table, "wall.motion").and_then(|v| v.as_str()) == Some("release");
+    (!release && !set("wall.midi_grain_size_m") && !set("wall.u_r_m_per_s"))
+        .then(|| format!("wall.midi_grain_size_m={}", fmt(base)))
+}
+
 pub(super) fn lookup<'a>(table: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
     let mut parts = path.split('.');
     let mut v = table.get(parts.next()?)?;
@@ -209,8 +220,10 @@ impl Plan {
                     })
                     .collect::<Result<Vec<_>, StudyError>>()?;
                 let mut sets = sets;
-                if knob == Knob::WallSpeed {
-                    sets.extend(stretched_time_limit(&table, base_value, v));
+                match knob {
+                    Knob::WallSpeed => sets.extend(stretched_time_limit(&table, base_value, v)),
+                    Knob::Resolution => sets.extend(pinned_wall_speed(&table, base_value)),
+                    _ => {}
                 }
                 let name = format!("{}_{}", knob.name(), fmt(v));
                 names.push(name.clone());
@@ -269,6 +282,26 @@ mod tests {
         );
     }
 
+    /// A scene that gives d_p, or u_r, or releases the wall keeps its wall speed without
+    /// the pin.
+    #[test]
+    fn resolution_points_pin_the_wall_speed_only_where_it_would_change() {
+        for extra in [
+            "midi_grain_size_m = 0.005\n",
+            "u_r_m_per_s = 0.01\n",
+            "motion = \"release\"\n",
+        ] {
+            let text = SPH.replace("[wall]\n", &format!("[wall]\n{extra}"));
+            let p = Plan::new(
+                &text,
+                Path::new("s.toml"),
+                &[(Knob::Resolution, vec![0.005])],
+            );
+            let p = p.unwrap();
+            assert_eq!(p.points[1].sets, ["numerics.dx_m=5e-3"], "{extra}");
+        }
+    }
+
     #[test]
     fn default_plan_sweeps_every_knob_around_the_scene() {
         let p = Plan::new(SPH, Path::new("s.toml"), &[]).unwrap();
@@ -278,8 +311,12 @@ mod tests {
         assert_eq!(res.knob, Knob::Resolution);
         assert_eq!(res.points[0], BASE);
         assert_eq!(res.values, vec![0.004, 0.005, 0.00625]);
+        // The wall keeps the scene's speed: Eq. 19's d_p stays at the scene's Δx.
         let pt = p.points.iter().find(|q| q.name == res.points[1]).unwrap();
-        assert_eq!(pt.sets, vec!["numerics.dx_m=5e-3".to_string()]);
+        assert_eq!(
+            pt.sets,
+            ["numerics.dx_m=5e-3", "wall.midi_grain_size_m=4e-3"]
+        );
         // Stiffness: the stiffest (scale 1 = K = 5 MPa default) first; 0.5 → K = 2.5 MPa.
         let st = &p.sweeps[2];
         assert_eq!(st.values, vec![1.0, 0.5, 0.25]);
