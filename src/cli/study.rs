@@ -1,5 +1,7 @@
 //! `talus study accuracy --scene SCENE.toml --out DIR [--knob NAME=v1,v2,...]...
-//! [--tolerance h_f=2%,r_f=2%,alpha_r=0.5] [--jobs N]`: what each digit of accuracy costs.
+//! [--tolerance h_f=2%,r_f=2%,alpha_r=0.5] [--jobs N]`: what each digit of accuracy costs;
+//! `talus study choices --scene SCENE.toml --out DIR --choice KEY=v1,v2,... [--set KEY=V]...
+//! [--jobs N]`: what each value of an open modelling choice does to the deposit.
 //! Each point is a separate `talus run SCENE --set ... --out DIR/runs/NAME` process, `--jobs`
 //! at a time; points whose status.json says "complete" are skipped, so a study resumes.
 
