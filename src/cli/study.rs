@@ -211,15 +211,16 @@ fn default_of(method: Method, key: &str) -> Option<toml::Value> {
 fn choices(a: ChoicesArgs) -> CliResult {
     let text = std::fs::read_to_string(&a.scene)
         .map_err(|e| format!("{}: cannot read: {e}", a.scene.display()))?;
-    let method = SceneSource::from_text(&a.scene, text.clone(), &a.sets)?.method()?;
+    let source = SceneSource::from_text(&a.scene, text.clone(), &a.sets)?;
+    let method = source.method()?;
     let choices = a
         .choices
         .iter()
         .map(|c| study::choices::parse_choice_arg(c))
         .collect::<Result<Vec<_>, _>>()?;
-    let plan = study::choices::ChoicePlan::new(&text, &a.scene, &a.sets, &choices, &|k| {
+    let plan = study::choices::ChoicePlan::new(source.table(), &a.sets, &choices, &|k| {
         default_of(method, k)
-    })?;
+    });
     let what = format!("{} runs ({} choices)", plan.points.len(), choices.len());
     let runs = run_points(&plan.points, &text, &a.scene, &a.out, a.jobs, &what, &[])?;
     let failed = runs.iter().filter(|r| r.is_err()).count();

@@ -82,30 +82,12 @@ pub struct Row {
     pub point: String,
 }
 
-/// The points to run (base first) and the table's rows, one per choice and value.
+/// The points to run (base first) and the table's rows, one per choice and value, the
+/// scene's own value first.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChoicePlan {
     pub points: Vec<Point>,
     pub rows: Vec<Row>,
-    /// The scene's own value of each choice's key (`None`: unset, no default known).
-    pub base_values: Vec<(String, Option<String>)>,
-}
-
-/// Write `value` at the dotted `key` of `table`, making the tables on the way.
-fn put(table: &mut toml::Table, key: &str, value: toml::Value) {
-    let mut parts: Vec<&str> = key.split('.').collect();
-    let last = parts.pop().unwrap_or_default();
-    let mut t = table;
-    for p in parts {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        t = entry.as_table_mut().expect("made a table above");
-    }
-    t.insert(last.to_string(), value);
 }
 
 /// A run-directory name for `key = value`: the key and the value, with anything but
@@ -138,39 +120,25 @@ fn same(a: &toml::Value, b: &toml::Value) -> bool {
 }
 
 impl ChoicePlan {
-    /// Plan the choices on the scene `text` (read from `file`), every run with the `fixed`
-    /// overrides (`key.path=value`, as `--set` takes them) first. `default_of(key)`: the
-    /// value a scene has when it leaves `key` out (the solver's default), so that a value
-    /// equal to it is the base run, not a second copy of it.
+    /// Plan the choices on the scene `table` (the file with the `fixed` overrides applied,
+    /// as `talus run --set` applies them); every run gets the `fixed` overrides first.
+    /// `default_of(key)`: the value a scene has when it leaves `key` out (the solver's
+    /// default), so that a value equal to it is the base run, not a second copy of it.
     pub fn new(
-        text: &str,
-        file: &Path,
+        table: &toml::Table,
         fixed: &[String],
         choices: &[Choice],
         default_of: &dyn Fn(&str) -> Option<toml::Value>,
-    ) -> Result<ChoicePlan, StudyError> {
-        let mut table: toml::Table = text.parse().map_err(|e| StudyError::Scene {
-            path: file.to_path_buf(),
-            why: format!("invalid TOML: {e}"),
-        })?;
-        for set in fixed {
-            let (key, raw) = set.split_once('=').ok_or_else(|| StudyError::Scene {
-                path: file.to_path_buf(),
-                why: format!("--set {set}: expected key.path=value"),
-            })?;
-            put(&mut table, key.trim(), set_value(raw.trim()));
-        }
+    ) -> ChoicePlan {
         let mut points = vec![Point {
             name: BASE.into(),
             sets: fixed.to_vec(),
         }];
         let mut rows = Vec::new();
-        let mut base_values = Vec::new();
         for c in choices {
-            let base = lookup(&table, &c.key)
+            let base = lookup(table, &c.key)
                 .cloned()
                 .or_else(|| default_of(&c.key));
-            base_values.push((c.key.clone(), base.as_ref().map(shown)));
             // The scene's own run first: its value, or "unset" where the key has no default
             // that a value could equal (the solver then derives it).
             rows.push(Row {
@@ -192,7 +160,7 @@ impl ChoicePlan {
                         let (b, m) = (base.as_ref().and_then(number), number(v));
                         sets.extend(
                             b.zip(m)
-                                .and_then(|(b, m)| stretched_time_limit(&table, b, m)),
+                                .and_then(|(b, m)| stretched_time_limit(table, b, m)),
                         );
                     }
                     points.push(Point {
@@ -207,11 +175,7 @@ impl ChoicePlan {
                 });
             }
         }
-        Ok(ChoicePlan {
-            points,
-            rows,
-            base_values,
-        })
+        ChoicePlan { points, rows }
     }
 }
 
@@ -232,12 +196,11 @@ pub struct Outcome {
     pub failure: Option<String>,
 }
 
-/// The study: its command, the scene's own values and one outcome per row.
+/// The study: its command and one outcome per row (the scene's own value first).
 #[derive(Debug, Clone, Serialize)]
 pub struct ChoiceStudy {
     pub scene: String,
     pub command: String,
-    pub base_values: Vec<(String, Option<String>)>,
     pub rows: Vec<Outcome>,
 }
 
@@ -289,7 +252,6 @@ pub fn analyse(
     ChoiceStudy {
         scene: scene.to_string(),
         command: command.to_string(),
-        base_values: plan.base_values.clone(),
         rows,
     }
 }
@@ -306,9 +268,10 @@ pub fn markdown(s: &ChoiceStudy) -> String {
         } else {
             r.value.clone()
         };
-        let cells = match (&r.deposit, &r.minus_base) {
-            (Some(d), m) => {
-                let delta = |f: fn(&Deposit) -> f64, digits: usize, unit: &str| match m {
+        let cells = match &r.deposit {
+            Some(d) => {
+                let delta = |f: fn(&Deposit) -> f64, digits: usize, unit: &str| match &r.minus_base
+                {
                     Some(m) if r.point != BASE => format!("{:+.*}{unit}", digits, f(m)),
                     _ => "–".to_string(),
                 };
@@ -325,7 +288,7 @@ pub fn markdown(s: &ChoiceStudy) -> String {
                     r.cost_ratio.map_or("–".into(), |c| format!("{c:.2}")),
                 )
             }
-            (None, _) => format!(
+            None => format!(
                 "**not complete**: {} | | | | | | | | |",
                 r.failure.as_deref().unwrap_or("no run").replace('|', "/")
             ),
@@ -347,6 +310,10 @@ mod tests {
     use super::*;
 
     const SPH: &str = "[scene]\nmethod = \"sph\"\n[geometry]\naspect_ratio = 2\nr_i_m = 0.0498\n[numerics]\nviscosity_alpha = 0.5\n";
+
+    fn table(text: &str) -> toml::Table {
+        text.parse().unwrap()
+    }
 
     fn defaults(key: &str) -> Option<toml::Value> {
         (key == "numerics.wall_stress").then(|| toml::Value::String("geostatic".into()))
@@ -393,7 +360,7 @@ mod tests {
             parse_choice_arg("numerics.wall_stress=evolving,geostatic").unwrap(),
             parse_choice_arg("effects.density_diffusion=true").unwrap(),
         ];
-        let plan = ChoicePlan::new(SPH, Path::new("s.toml"), &[], &choices, &defaults).unwrap();
+        let plan = ChoicePlan::new(&table(SPH), &[], &choices, &defaults);
         let names: Vec<&str> = plan.points.iter().map(|p| p.name.as_str()).collect();
         assert_eq!(
             names,
@@ -421,16 +388,12 @@ mod tests {
                 ("true", "effects.density_diffusion_true"),
             ]
         );
-        assert_eq!(
-            plan.base_values[2],
-            ("effects.density_diffusion".into(), None)
-        );
     }
 
     #[test]
     fn an_integer_value_equal_to_the_scenes_float_is_the_base_run() {
         let c = [parse_choice_arg("geometry.aspect_ratio=2,2.0,3").unwrap()];
-        let plan = ChoicePlan::new(SPH, Path::new("s.toml"), &[], &c, &defaults).unwrap();
+        let plan = ChoicePlan::new(&table(SPH), &[], &c, &defaults);
         assert_eq!(plan.points.len(), 2);
         assert_eq!(plan.rows.len(), 2);
     }
@@ -441,7 +404,7 @@ mod tests {
     fn a_slower_wall_choice_stretches_the_time_limit() {
         let text = format!("{SPH}[wall]\nmidi_number = 1e-2\n[stop]\nmax_time_s = 3.0\n");
         let c = [parse_choice_arg("wall.midi_number=1e-3,2e-2").unwrap()];
-        let plan = ChoicePlan::new(&text, Path::new("s.toml"), &[], &c, &defaults).unwrap();
+        let plan = ChoicePlan::new(&table(&text), &[], &c, &defaults);
         assert_eq!(
             plan.points[1].sets,
             ["wall.midi_number=0.001", "stop.max_time_s=3e1"]
@@ -449,11 +412,14 @@ mod tests {
         assert_eq!(plan.points[2].sets, ["wall.midi_number=0.02"]);
     }
 
+    /// The fixed overrides go first into every run, the base included; the base value is
+    /// the table's, which the caller made with them (as `talus run --set` does).
     #[test]
-    fn fixed_sets_go_to_every_run_and_move_the_base_value() {
+    fn fixed_sets_go_to_every_run_and_the_base_value_is_the_tables() {
         let c = [parse_choice_arg("numerics.wall_stress=geostatic,evolving").unwrap()];
         let fixed = ["numerics.wall_stress=evolving".to_string()];
-        let plan = ChoicePlan::new(SPH, Path::new("s.toml"), &fixed, &c, &defaults).unwrap();
+        let with_fixed = format!("{SPH}wall_stress = \"evolving\"\n");
+        let plan = ChoicePlan::new(&table(&with_fixed), &fixed, &c, &defaults);
         assert_eq!(plan.points[0].sets, fixed);
         assert_eq!(
             plan.points[1].sets,

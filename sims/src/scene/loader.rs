@@ -160,6 +160,11 @@ impl SceneSource {
         })
     }
 
+    /// The scene's TOML table, after the overrides, not yet typed.
+    pub fn table(&self) -> &toml::Table {
+        &self.table
+    }
+
     /// `[scene] method`, after the overrides.
     pub fn method(&self) -> Result<Method, SceneError> {
         let value = self.table.get("scene").and_then(|s| s.get("method"));
