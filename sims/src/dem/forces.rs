@@ -15,7 +15,9 @@
 //! branch and no memory in the loops.
 
 use super::contact::law::ResolvedLaw;
-use super::contact::{tangential_torque, ContactKinematics, ContactLaw, RollingModel};
+use super::contact::{
+    tangential_torque, ContactKinematics, ContactLaw, RollingModel, TangentialModel,
+};
 use super::grains::Grains;
 use super::pair_batch::{pair_chunk, BatchLaw, Columns, CrossOut, Isa, PairOut, Sink};
 use super::pairs::PairList;
@@ -35,12 +37,25 @@ pub struct Laws {
 }
 
 impl Laws {
+    fn any(&self, f: impl Fn(&ContactLaw) -> bool) -> bool {
+        [self.grain, self.floor, self.cylinder].iter().any(f)
+    }
+
+    /// Whether a contact kind has tangential springs (then they are kept per pair and per
+    /// wall contact).
+    pub fn tangential_springs(&self) -> bool {
+        self.any(|c| matches!(c.tangential, TangentialModel::LinearHistory { .. }))
+    }
+
     /// Whether a contact kind has the rolling spring–dashpot (then rolling displacements
     /// are kept per pair and per wall contact).
     pub fn rolling_springs(&self) -> bool {
-        [self.grain, self.floor, self.cylinder]
-            .iter()
-            .any(|c| matches!(c.rolling, RollingModel::SpringDashpot { .. }))
+        self.any(|c| matches!(c.rolling, RollingModel::SpringDashpot { .. }))
+    }
+
+    /// Whether any contact kind exerts a torque (then the grains rotate).
+    pub fn torques(&self) -> bool {
+        self.tangential_springs() || self.any(|c| !matches!(c.rolling, RollingModel::None))
     }
 }
 
@@ -936,9 +951,8 @@ mod tests {
                     .num_threads(threads)
                     .build()
                     .unwrap();
-                let s = pool.install(|| {
-                    Solver::new(g.clone(), laws, wall, gravity, dt, 1e-4, true, None, false)
-                });
+                let s = pool
+                    .install(|| Solver::new(g.clone(), laws, wall, gravity, dt, 1e-4, None, false));
                 assert_eq!(s.pairs.parts(), threads);
                 let cross = s.pairs.cross_base().last().copied().unwrap_or(0);
                 assert!(threads == 1 || cross > 20, "{cross} cross pairs");
@@ -979,7 +993,7 @@ mod tests {
         let drift = |dt: f64, steps: usize| {
             let g = packing(false);
             let spin0: f64 = g.omega.iter().map(|w| norm2(*w).sqrt()).sum();
-            let mut s = Solver::new(g, laws, wall, [0.0; 3], dt, 1e-4, false, None, true);
+            let mut s = Solver::new(g, laws, wall, [0.0; 3], dt, 1e-4, None, true);
             for _ in 0..steps {
                 s.step().unwrap();
             }
@@ -1017,7 +1031,6 @@ mod tests {
                 [0.0, 0.0, -9.81],
                 1e-7,
                 1e-4,
-                true,
                 None,
                 false,
             )

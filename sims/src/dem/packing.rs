@@ -285,12 +285,7 @@ pub fn pluviate_resumable(
     let z_top = pos.iter().map(|p| p[2]).fold(0.0, f64::max);
     let phi = s.packing.friction_deg.unwrap_or(m.friction_deg);
     let laws = setup::laws(s, phi);
-    let grains = Grains::new(
-        pos,
-        radius,
-        m.density_kg_per_m3,
-        setup::needs_rotation(&laws),
-    );
+    let grains = Grains::new(pos, radius, m.density_kg_per_m3, laws.torques());
     let wall = Cylinder {
         r0_m: r_i,
         motion: Motion::Radial { u_r_m_per_s: 0.0 },
@@ -302,7 +297,6 @@ pub fn pluviate_resumable(
         [0.0, 0.0, -GRAVITY],
         s.dt_s(),
         s.numerics.skin_fraction * m.diameter_m,
-        setup::needs_history(&laws),
         setup::omega_factor(s),
         false,
     );

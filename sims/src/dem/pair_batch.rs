@@ -491,7 +491,7 @@ mod tests {
         let law = crate::dem::contact::test_paper_law(model);
         let (dt, m_eff) = (1.6e-7, 2.27e-8);
         let p = ResolvedLaw::new(&law, dt, Some(m_eff));
-        assert_eq!(p.rolling, ROLL);
+        assert_eq!(p.rolling != crate::dem::contact::law::Rolling::None, ROLL);
         let eta = p.eta.unwrap();
         let bl = BatchLaw { law: &p, eta, dt };
         // Equal grains of R = 1.6e-4 m, m = 2 m_eff, I = 0.4 m R²: R_eff = R/2, Σ1/I = 2/I.

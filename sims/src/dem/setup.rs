@@ -69,21 +69,6 @@ pub fn laws(s: &DemScene, grain_friction_deg: f64) -> Laws {
     }
 }
 
-/// Whether any law needs tangential springs.
-pub fn needs_history(l: &Laws) -> bool {
-    [l.grain, l.floor, l.cylinder]
-        .iter()
-        .any(|c| matches!(c.tangential, TangentialModel::LinearHistory { .. }))
-}
-
-/// Whether any law can exert a torque (then rotation columns are built).
-pub fn needs_rotation(l: &Laws) -> bool {
-    needs_history(l)
-        || [l.grain, l.floor, l.cylinder]
-            .iter()
-            .any(|c| !matches!(c.rolling, RollingModel::None))
-}
-
 /// The ω ← f ω factor of each step, only when that effect is on (and not the identity).
 pub fn omega_factor(s: &DemScene) -> Option<f64> {
     s.effects.rotational_resistance.step_factor(s.dt_s())

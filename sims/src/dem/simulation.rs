@@ -103,7 +103,7 @@ impl DemSimulation {
             p.pos,
             p.radius,
             scene.material.density_kg_per_m3,
-            setup::needs_rotation(&laws),
+            laws.torques(),
         );
         let mut solver = Solver::new(
             grains,
@@ -112,7 +112,6 @@ impl DemSimulation {
             [0.0, 0.0, -GRAVITY],
             scene.dt_s(),
             scene.numerics.skin_fraction * scene.material.diameter_m,
-            setup::needs_history(&laws),
             setup::omega_factor(scene),
             scene.effects.energy,
         );

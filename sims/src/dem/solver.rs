@@ -17,7 +17,7 @@
 //! end of the step stays readable): a step is then two parallel passes, not three.
 
 use super::chunks::Chunks;
-use super::contact::law::ResolvedLaw;
+use super::contact::law::{ResolvedLaw, Rolling};
 use super::contact::ContactLaw;
 use super::forces::{
     chunks_or_empty, gather, pair_pass, GatherInput, Kick, Laws, Opened, WallStats,
@@ -40,6 +40,48 @@ pub struct EnergyLedger {
     pub total_j: f64,
     /// Largest |E − E_0| seen [J].
     pub max_drift_j: f64,
+}
+
+/// The terms the force passes are compiled with, fixed when the solver is built: one
+/// variant per combination that occurs, so that the dispatch to the monomorphised passes is
+/// exhaustive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Terms {
+    /// No contact kind exerts a torque: central forces only, and the grains carry no ω.
+    Central,
+    /// The grains rotate.
+    Spinning {
+        /// Some contact kind has tangential springs (kept per pair and per wall contact).
+        history: bool,
+        /// The grain–grain law's tangential force and rolling torque.
+        tangential: bool,
+        rolling: Rolling,
+    },
+}
+
+impl Terms {
+    /// The terms of `laws` (`grain`: their grain–grain law resolved) on grains that rotate or
+    /// not. Grains without rotation columns under a law that exerts a torque are refused:
+    /// build them with [`Laws::torques`].
+    fn new(rotation: bool, laws: &Laws, grain: &ResolvedLaw) -> Self {
+        assert!(
+            rotation || !laws.torques(),
+            "the contact laws exert torques on grains built without rotation"
+        );
+        if rotation {
+            Self::Spinning {
+                history: laws.tangential_springs(),
+                tangential: grain.tangential,
+                rolling: grain.rolling,
+            }
+        } else {
+            Self::Central
+        }
+    }
+
+    fn history(self) -> bool {
+        matches!(self, Self::Spinning { history: true, .. })
+    }
 }
 
 #[derive(Debug)]
@@ -80,7 +122,7 @@ pub struct Solver {
     /// [`Self::set_local_damping`].
     local_damping: Option<f64>,
     pub ledger: Option<EnergyLedger>,
-    hist: bool,
+    terms: Terms,
     /// The rolling torque is the spring–dashpot's (rolling displacements kept).
     pub(crate) spring: bool,
     /// A fixed work split for the parallel passes (tests; set with [`Self::set_chunks`]);
@@ -90,7 +132,8 @@ pub struct Solver {
 }
 
 impl Solver {
-    /// A solver over `grains`; `hist`: tangential springs on; `energy`: keep a ledger.
+    /// A solver over `grains` (with rotation columns when [`Laws::torques`]); `energy`:
+    /// keep a ledger.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         grains: Grains,
@@ -99,13 +142,14 @@ impl Solver {
         gravity: V3,
         dt: f64,
         skin: f64,
-        hist: bool,
         omega_factor: Option<f64>,
         energy: bool,
     ) -> Self {
         let r_max = grains.radius.iter().cloned().fold(0.0, f64::max);
         let n = grains.len();
-        let spring = laws.rolling_springs();
+        let pair_law = ResolvedLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains));
+        let terms = Terms::new(grains.rotation(), &laws, &pair_law);
+        let (hist, spring) = (terms.history(), laws.rolling_springs());
         let mut pairs = PairList::new(r_max, skin, hist);
         if spring {
             pairs = pairs.with_rolling_springs();
@@ -123,7 +167,7 @@ impl Solver {
             next_d2: None,
             cross: Vec::new(),
             cross_roll: Vec::new(),
-            pair_law: ResolvedLaw::new(&laws.grain, dt, uniform_reduced_mass(&grains)),
+            pair_law,
             laws,
             wall,
             gravity,
@@ -137,7 +181,7 @@ impl Solver {
             omega_factor,
             local_damping: None,
             ledger: None,
-            hist,
+            terms,
             spring,
             chunks: None,
             grains,
@@ -225,9 +269,7 @@ impl Solver {
     /// Forces and torques of the current state; with `KICK` also the closing half kick
     /// (and ω ← f ω) of a step, in the same pass over the grains.
     fn compute_forces<const KICK: bool>(&mut self) {
-        let rot = self.grains.rotation();
-        let law = self.pair_law;
-        let (tang, roll, eta) = (law.tangential, law.rolling, law.eta.is_some());
+        let (terms, law, eta) = (self.terms, self.pair_law, self.pair_law.eta.is_some());
         let (g, p, o, r, dt, grav) = (
             &mut self.grains,
             &mut self.pairs,
@@ -236,28 +278,32 @@ impl Solver {
             self.dt,
             self.gravity,
         );
-        // The grain law's own rolling model (the walls' may differ).
-        let spring = law.rolling && law.spring;
-        // One monomorphised loop per combination of effects (rolling or springs imply ROT;
-        // the rolling spring implies rolling).
+        // One monomorphised pair pass per combination of terms, with and without the shared
+        // dashpot coefficients: `ROT`, `TANG`, `ROLL`, `SPRING` of [`pair_pass`].
         macro_rules! pass {
-            ($($rot:literal $tang:literal $roll:literal $eta:literal $spr:literal),*) => {
-                match (rot, tang, roll, eta, spring) {
-                    $(($rot, $tang, $roll, $eta, $spr) => {
-                        pair_pass::<$rot, $tang, $roll, $eta, $spr>(g, p, o, r, &law, dt, grav)
-                    })*
-                    _ => unreachable!("a torque-free grain set with a torque-giving law"),
+            ($($terms:pat => $rot:literal $tang:literal $roll:literal $spr:literal),* $(,)?) => {
+                match (terms, eta) {
+                    $(
+                        ($terms, false) => pair_pass::<$rot, $tang, $roll, false, $spr>(
+                            g, p, o, r, &law, dt, grav,
+                        ),
+                        ($terms, true) => pair_pass::<$rot, $tang, $roll, true, $spr>(
+                            g, p, o, r, &law, dt, grav,
+                        ),
+                    )*
                 }
             };
         }
+        use Rolling::{ConstantTorque as Torque, None as Free, SpringDashpot as Spring};
+        use Terms::{Central, Spinning};
         pass!(
-            false false false false false, false false false true false,
-            true false false false false, true false false true false,
-            true true false false false, true true false true false,
-            true false true false false, true false true true false,
-            true true true false false, true true true true false,
-            true false true false true, true false true true true,
-            true true true false true, true true true true true
+            Central => false false false false,
+            Spinning { tangential: false, rolling: Free, .. } => true false false false,
+            Spinning { tangential: true, rolling: Free, .. } => true true false false,
+            Spinning { tangential: false, rolling: Torque, .. } => true false true false,
+            Spinning { tangential: true, rolling: Torque, .. } => true true true false,
+            Spinning { tangential: false, rolling: Spring, .. } => true false true true,
+            Spinning { tangential: true, rolling: Spring, .. } => true true true true,
         );
         let inp = GatherInput {
             pairs: &self.pairs,
@@ -275,23 +321,25 @@ impl Solver {
             },
         };
         if KICK {
-            self.next.fit(self.grains.len(), rot);
+            self.next.fit(self.grains.len(), self.grains.rotation());
         }
         let wh = (&mut self.wall_hist[..], &mut self.wall_roll[..]);
         let (g, next) = (&mut self.grains, &mut self.next);
+        // The gather per combination: `ROT`, `HIST`, `ROLL` (the pair pass left rolling
+        // torques) of [`gather`].
         macro_rules! gather {
-            ($($rot:literal $hist:literal $roll:literal),*) => {
-                match (rot, self.hist, roll) {
-                    $(($rot, $hist, $roll) => {
-                        gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next)
-                    })*
-                    _ => unreachable!("rolling without rotation columns"),
+            ($($terms:pat => $rot:literal $hist:literal $roll:literal),* $(,)?) => {
+                match terms {
+                    $($terms => gather::<$rot, $hist, $roll, KICK>(g, &inp, wh, next),)*
                 }
             };
         }
         let (stats, d2) = gather!(
-            false false false, false true false, true false false,
-            true true false, true false true, true true true
+            Central => false false false,
+            Spinning { history: false, rolling: Free, .. } => true false false,
+            Spinning { history: true, rolling: Free, .. } => true true false,
+            Spinning { history: false, rolling: Torque | Spring, .. } => true false true,
+            Spinning { history: true, rolling: Torque | Spring, .. } => true true true,
         );
         self.stats = stats;
         self.next_d2 = KICK.then_some(d2);
@@ -489,4 +537,84 @@ fn uniform_reduced_mass(g: &Grains) -> Option<f64> {
         .iter()
         .all(|x| x.to_bits() == im.to_bits())
         .then(|| 1.0 / (im + im))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::contact::{test_paper_law, RollingModel, TangentialModel};
+    use crate::walls::Motion;
+
+    fn laws(law: ContactLaw) -> Laws {
+        Laws {
+            grain: law,
+            floor: law,
+            cylinder: law,
+        }
+    }
+
+    /// Each law's terms pick their own passes: a frictionless law without rolling is central
+    /// (no ω columns needed); tangential springs and each rolling model spin, with the grain
+    /// law's own terms and the history of any kind.
+    #[test]
+    fn the_terms_follow_the_laws() {
+        let paper = test_paper_law(RollingModel::None);
+        let frictionless = ContactLaw {
+            tangential: TangentialModel::None,
+            ..paper
+        };
+        let terms =
+            |l: &Laws, rotation| Terms::new(rotation, l, &ResolvedLaw::new(&l.grain, 1e-7, None));
+        assert_eq!(terms(&laws(frictionless), false), Terms::Central);
+        let spinning = |history, tangential, rolling| Terms::Spinning {
+            history,
+            tangential,
+            rolling,
+        };
+        let cases = [
+            (RollingModel::None, Rolling::None),
+            (
+                RollingModel::ConstantTorque { mu_r: 0.1 },
+                Rolling::ConstantTorque,
+            ),
+            (
+                RollingModel::SpringDashpot {
+                    mu_r: 0.1,
+                    k_r: 1e4,
+                    beta_r: 1.0,
+                },
+                Rolling::SpringDashpot,
+            ),
+        ];
+        for (model, rolling) in cases {
+            let l = laws(ContactLaw {
+                rolling: model,
+                ..paper
+            });
+            assert_eq!(terms(&l, true), spinning(true, true, rolling));
+            // Frictionless grains with tangential walls: the walls' history, the grains' law.
+            let walls_only = Laws {
+                grain: ContactLaw {
+                    rolling: model,
+                    ..frictionless
+                },
+                ..l
+            };
+            assert_eq!(terms(&walls_only, true), spinning(true, false, rolling));
+        }
+    }
+
+    /// Grains built without ω columns under a law that exerts torques are refused when the
+    /// solver is built, not met by a missing case at the first step.
+    #[test]
+    #[should_panic(expected = "exert torques on grains built without rotation")]
+    fn grains_without_rotation_under_a_torque_are_refused() {
+        let grains = Grains::new(vec![[0.0, 0.0, 1e-3]], vec![5e-4], 2500.0, false);
+        let wall = Cylinder {
+            r0_m: 3e-3,
+            motion: Motion::Radial { u_r_m_per_s: 0.0 },
+        };
+        let l = laws(test_paper_law(RollingModel::None));
+        Solver::new(grains, l, wall, [0.0; 3], 1e-7, 1e-4, None, false);
+    }
 }

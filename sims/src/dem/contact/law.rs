@@ -34,10 +34,18 @@ pub struct ResolvedLaw {
     pub eta: Option<(f64, f64)>,
     /// The law has tangential springs.
     pub tangential: bool,
-    /// The law has a rolling torque.
-    pub rolling: bool,
-    /// That torque is the rolling spring–dashpot's (else the constant torque).
-    pub spring: bool,
+    /// Its rolling torque, if any.
+    pub rolling: Rolling,
+}
+
+/// Which rolling torque a resolved law exerts (its parameters are the law's fields).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rolling {
+    None,
+    /// The constant torque μ_r R_eff F_n ([`RollingModel::ConstantTorque`]).
+    ConstantTorque,
+    /// The spring–dashpot with its cap ([`RollingModel::SpringDashpot`]).
+    SpringDashpot,
 }
 
 impl ResolvedLaw {
@@ -55,10 +63,12 @@ impl ResolvedLaw {
             TangentialModel::None => (0.0, 0.0, false),
             TangentialModel::LinearHistory { k_s, mu } => (k_s, mu, true),
         };
-        let (mu_r, k_r, beta_r, rolling, spring) = match law.rolling {
-            RollingModel::None => (0.0, 0.0, 0.0, false, false),
-            RollingModel::ConstantTorque { mu_r } => (mu_r, 0.0, 0.0, true, false),
-            RollingModel::SpringDashpot { mu_r, k_r, beta_r } => (mu_r, k_r, beta_r, true, true),
+        let (mu_r, k_r, beta_r, rolling) = match law.rolling {
+            RollingModel::None => (0.0, 0.0, 0.0, Rolling::None),
+            RollingModel::ConstantTorque { mu_r } => (mu_r, 0.0, 0.0, Rolling::ConstantTorque),
+            RollingModel::SpringDashpot { mu_r, k_r, beta_r } => {
+                (mu_r, k_r, beta_r, Rolling::SpringDashpot)
+            }
         };
         let mut s = Self {
             k_n: law.k_n(),
@@ -72,7 +82,6 @@ impl ResolvedLaw {
             eta: None,
             tangential,
             rolling,
-            spring,
         };
         s.eta = match law.damping {
             DampingModel::None => Some((0.0, 0.0)),
@@ -105,14 +114,13 @@ impl ResolvedLaw {
                 self.evaluate::<$t, $r, $s>(n, d, v, eta, dt, h, roll, w, r, i)
             };
         }
-        // A spring counts only with a rolling torque.
-        match (self.tangential, self.rolling, self.spring) {
-            (true, true, true) => law!(true, true, true),
-            (true, true, false) => law!(true, true, false),
-            (true, false, _) => law!(true, false, false),
-            (false, true, true) => law!(false, true, true),
-            (false, true, false) => law!(false, true, false),
-            (false, false, _) => law!(false, false, false),
+        match (self.tangential, self.rolling) {
+            (true, Rolling::SpringDashpot) => law!(true, true, true),
+            (true, Rolling::ConstantTorque) => law!(true, true, false),
+            (true, Rolling::None) => law!(true, false, false),
+            (false, Rolling::SpringDashpot) => law!(false, true, true),
+            (false, Rolling::ConstantTorque) => law!(false, true, false),
+            (false, Rolling::None) => law!(false, false, false),
         }
     }
 
