@@ -615,20 +615,15 @@ impl SceneSpec for DemScene {
         w
     }
 
-    /// Particles from the porosity, dt, u_r from Eq. 19 (d_p = d), and the steps for the wall
-    /// to travel r_f − r_i with the theory's runout at α_r = 25°. For `release`, the dynamic
-    /// collapse time ≈ 3 √(h_i/g) (Lube et al. 2004 report t_∞ ≈ 3 √(h_i/g)) [U].
+    /// Particles from the porosity, dt, u_r from Eq. 19 (d_p = d), and the steps of
+    /// [`crate::scene::common::WallSpec::collapse_duration_s`].
     fn estimate(&self) -> CostEstimate {
-        let g = &self.geometry;
         let particles = self.particle_count();
         let dt = self.dt_s();
         let (u_r, midi) = self.wall_speed();
-        let t_f = if u_r > 0.0 {
-            let r_f = g.r_i_m * talus_theory::cone_runout_ratio(g.aspect_ratio, 25.0);
-            (r_f - g.r_i_m) / u_r
-        } else {
-            g.release_duration_s()
-        };
+        let t_f = self
+            .wall
+            .collapse_duration_s(&self.geometry, self.midi_grain_size_m());
         let steps = (t_f / dt).ceil() as u64;
         CostEstimate {
             particles,

@@ -188,6 +188,19 @@ impl WallSpec {
         )
     }
 
+    /// How long the collapse lasts, for every method's cost estimate [s]: the wall's travel
+    /// at [`Self::speed_m_per_s`] from r_i to the theory's runout at α_r = 25° (Eqs. 21b and
+    /// 22b), or for `release` [`GeometrySpec::release_duration_s`] [U].
+    pub fn collapse_duration_s(&self, g: &GeometrySpec, d_p: f64) -> f64 {
+        match self.motion {
+            WallMotion::Radial => {
+                let runout = talus_theory::cone_runout_ratio(g.aspect_ratio, 25.0) - 1.0;
+                runout * g.r_i_m / self.speed_m_per_s(g, d_p).max(f64::MIN_POSITIVE)
+            }
+            WallMotion::Release => g.release_duration_s(),
+        }
+    }
+
     /// Check the ranges of `[wall]` every method shares: u_r > 0, I in (0, 1], d_p > 0 (a
     /// method may bound u_r further before it calls this).
     pub fn check(&self) -> Result<(), FieldError> {

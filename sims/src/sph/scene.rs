@@ -350,19 +350,10 @@ impl SphScene {
         lattice::wall_count(g.r_i_m, r_final, h_top + reach, layers, dx)
     }
 
-    /// The estimated simulated duration [s]: the wall travelling r_f − r_i at u_r, with the
-    /// theory's runout at α_r = 25°; for `release`, Lube et al. (2004): the flow stops after
-    /// about 3 √(h_i/g).
+    /// The estimated simulated duration [s] ([`WallSpec::collapse_duration_s`]).
     fn duration_s(&self) -> f64 {
-        let r_i = self.geometry.r_i_m;
-        let a = self.geometry.aspect_ratio;
-        match self.wall.motion {
-            WallMotion::Radial => {
-                (talus_theory::cone_runout_ratio(a, 25.0) - 1.0) * r_i
-                    / self.wall_speed().max(1e-300)
-            }
-            WallMotion::Release => self.geometry.release_duration_s(),
-        }
+        self.wall
+            .collapse_duration_s(&self.geometry, self.midi_grain_size())
     }
 }
 
