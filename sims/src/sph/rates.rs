@@ -16,6 +16,7 @@
 use super::drucker_prager::{jaumann_rate, DruckerPrager};
 use super::kernel::CubicSpline;
 use super::monaghan_artificial_viscosity::{phi_ij, ArtificialViscosity};
+use super::scene::EffectsSpec;
 use super::tensor::Sym;
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
@@ -387,10 +388,10 @@ pub fn compute(
     nl: &NeighbourList,
     hp: &mut HalfPairs,
     p: &Params,
-    fx: Effects,
+    fx: &EffectsSpec,
     out: &mut [Rate],
 ) {
-    if fx.diffusion {
+    if fx.density_diffusion {
         compute_with::<true>(f, nl, hp, p, fx, out)
     } else {
         compute_with::<false>(f, nl, hp, p, fx, out)
@@ -402,7 +403,7 @@ fn compute_with<const DD: bool>(
     nl: &NeighbourList,
     hp: &mut HalfPairs,
     p: &Params,
-    fx: Effects,
+    fx: &EffectsSpec,
     out: &mut [Rate],
 ) {
     macro_rules! go {
@@ -410,7 +411,12 @@ fn compute_with<const DD: bool>(
             sweep::<$av, $as_, $pl, $ja, DD>(f, nl, hp, p, out)
         };
     }
-    match (fx.viscosity, fx.stress, fx.plasticity, fx.jaumann) {
+    match (
+        fx.artificial_viscosity,
+        fx.artificial_stress,
+        fx.plasticity,
+        fx.jaumann,
+    ) {
         (false, false, false, false) => go!(false, false, false, false),
         (false, false, false, true) => go!(false, false, false, true),
         (false, false, true, false) => go!(false, false, true, false),
@@ -428,17 +434,6 @@ fn compute_with<const DD: bool>(
         (true, true, true, false) => go!(true, true, true, false),
         (true, true, true, true) => go!(true, true, true, true),
     }
-}
-
-/// Which terms the sweep includes (resolved once from `[effects]`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Effects {
-    pub viscosity: bool,
-    pub stress: bool,
-    pub plasticity: bool,
-    pub jaumann: bool,
-    /// δ-SPH density diffusion ([`diffusion_flux`]).
-    pub diffusion: bool,
 }
 
 /// Rows per task below which pass 1 runs sequentially.
@@ -887,7 +882,7 @@ mod tests {
     }
 
     /// Neighbour list (skin 0.2 dx), half-pair work arrays and the half-list sweep of `f`.
-    fn sweep_rates(f: &Fields<'_>, p: &Params, fx: Effects, dx: f64) -> Vec<Rate> {
+    fn sweep_rates(f: &Fields<'_>, p: &Params, fx: &EffectsSpec, dx: f64) -> Vec<Rate> {
         let cutoff = p.kernel.support() + 0.2 * dx;
         let mut grid = CellGrid::new(cutoff);
         grid.rebuild(f.x);
@@ -967,14 +962,11 @@ mod tests {
             tensile: Some(&tensile),
             n_soil,
         };
-        let fx = Effects {
-            viscosity: true,
-            stress: true,
-            plasticity: true,
-            jaumann: true,
-            diffusion: true,
+        let fx = EffectsSpec {
+            density_diffusion: true,
+            ..EffectsSpec::default()
         };
-        let out = sweep_rates(&f, &p, fx, dx);
+        let out = sweep_rates(&f, &p, &fx, dx);
         let want = reference(&f, &p);
         let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-10 * scale;
         let scale = |xs: &mut dyn Iterator<Item = f64>| xs.fold(0.0f64, |m, v| m.max(v.abs()));
@@ -1039,14 +1031,12 @@ mod tests {
             tensile: None,
             n_soil: n,
         };
-        let fx = Effects {
-            viscosity: true,
-            stress: false,
-            plasticity: true,
-            jaumann: true,
-            diffusion: on,
+        let fx = EffectsSpec {
+            artificial_stress: false,
+            density_diffusion: on,
+            ..EffectsSpec::default()
         };
-        let out = sweep_rates(&f, &p, fx, dx);
+        let out = sweep_rates(&f, &p, &fx, dx);
         // δ h c₀, the coefficient of the Laplacian the term tends to (`p.dd` = 2 δ h c₀).
         (out.iter().map(|r| r.drho).collect(), 0.5 * p.dd)
     }

@@ -8,7 +8,7 @@ use super::kernel::CubicSpline;
 use super::lattice;
 use super::monaghan_artificial_viscosity::ArtificialViscosity;
 use super::rates::{self, Fields, HalfPairs, Params, Rate};
-use super::scene::{InitialStress, SphScene, WallStress};
+use super::scene::{EffectsSpec, InitialStress, SphScene, WallStress};
 use super::state::{Columns, Optional, WallStore};
 use super::tensor::Sym;
 use super::timestep;
@@ -46,7 +46,7 @@ pub struct SphSimulation {
     cutoff: f64,
     skin: f64,
     params: Params,
-    effects: rates::Effects,
+    effects: EffectsSpec,
     as_eps: f64,
     courant: f64,
     factor: f64,
@@ -214,13 +214,7 @@ impl SphSimulation {
             cutoff,
             skin,
             params,
-            effects: rates::Effects {
-                viscosity: fx.artificial_viscosity,
-                stress: fx.artificial_stress,
-                plasticity: fx.plasticity,
-                jaumann: fx.jaumann,
-                diffusion: fx.density_diffusion,
-            },
+            effects: *fx,
             as_eps: n.artificial_stress_eps,
             courant: n.courant,
             factor: n.time_step_factor,
@@ -354,7 +348,7 @@ impl SphSimulation {
             &self.nl,
             &mut self.half,
             &self.params,
-            self.effects,
+            &self.effects,
             &mut self.rates,
         );
         self.touching = self.rates[..self.n_soil].iter().any(|r| r.touches_wall);
