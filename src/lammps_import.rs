@@ -180,7 +180,7 @@ fn write_run(
     let dt = scene.dt_s();
     let g = &scene.geometry;
     let r_i = g.r_i_m;
-    let wall = talus_sims::dem::setup::collapse_wall(scene);
+    let wall = talus_sims::dem::collapse_wall(scene);
     let spacing = scene.material.diameter_m;
     let est = scene.estimate();
     dir.set_frame_format(FrameFormat {

@@ -3,7 +3,7 @@
 //!   cargo test --release -p talus-sims --test integration dem_bench -- --ignored --nocapture
 //! Env: DEM_BENCH_STEPS (default 20000), DEM_BENCH_THREADS (default 2), DEM_BENCH_ASPECT (0.55).
 
-use talus_sims::dem::chunks::Chunks;
+use talus_sims::dem::Chunks;
 use talus_sims::sim::BenchOptions;
 
 fn env<T: std::str::FromStr>(k: &str, d: T) -> T {

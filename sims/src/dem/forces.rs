@@ -464,7 +464,6 @@ pub struct GatherInput<'a> {
     pub wall: &'a Cylinder,
     pub t: f64,
     pub dt: f64,
-    pub gravity: V3,
     pub kick: Kick,
 }
 

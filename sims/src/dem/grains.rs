@@ -55,34 +55,7 @@ impl Grains {
         self.pos.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.pos.is_empty()
-    }
-
     pub fn rotation(&self) -> bool {
         !self.omega.is_empty()
-    }
-
-    /// Keep only the grains for which `keep` is true (setup only; allocates).
-    pub fn retain(&mut self, keep: &[bool]) {
-        fn f<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
-            if v.is_empty() {
-                return;
-            }
-            let mut k = 0;
-            v.retain(|_| {
-                k += 1;
-                keep[k - 1]
-            });
-        }
-        f(&mut self.pos, keep);
-        f(&mut self.vel, keep);
-        f(&mut self.force, keep);
-        f(&mut self.radius, keep);
-        f(&mut self.mass, keep);
-        f(&mut self.inv_mass, keep);
-        f(&mut self.omega, keep);
-        f(&mut self.torque, keep);
-        f(&mut self.inv_inertia, keep);
     }
 }

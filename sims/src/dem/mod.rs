@@ -16,27 +16,29 @@
 //! - [`simulation`]: [`DemSimulation`] (the `Simulation` the runner drives); [`bench()`].
 
 pub mod bench;
-pub mod chunks;
+pub(crate) mod chunks;
 pub mod contact;
-pub mod forces;
-pub mod grains;
+pub(crate) mod forces;
+pub(crate) mod grains;
 pub mod lammps;
 pub mod lammps_dump;
 pub mod lammps_input;
 pub mod packing;
-pub mod pair_batch;
-pub mod pairs;
-pub mod parts;
-pub mod rng;
-pub mod rotational_resistance;
+pub(crate) mod pair_batch;
+pub(crate) mod pairs;
+pub(crate) mod parts;
+pub(crate) mod rng;
+pub(crate) mod rotational_resistance;
 pub mod scene;
-pub mod setup;
+pub(crate) mod setup;
 pub mod simulation;
-pub mod solver;
-pub mod solver_state;
-pub mod vec3;
-pub mod verlet;
+pub(crate) mod solver;
+pub(crate) mod solver_state;
+pub(crate) mod vec3;
+pub(crate) mod verlet;
 
 pub use bench::bench;
+pub use chunks::Chunks;
 pub use scene::{DemScene, EffectsSpec, LayerTags, RotationalResistance};
+pub use setup::collapse_wall;
 pub use simulation::{DemSimulation, PackingReport};

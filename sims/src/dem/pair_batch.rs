@@ -185,6 +185,7 @@ impl Isa {
     }
 
     /// All the widths this CPU can run (for the equality test).
+    #[cfg(test)]
     pub fn available() -> Vec<Self> {
         let mut v = vec![Isa::Baseline];
         #[cfg(target_arch = "x86_64")]

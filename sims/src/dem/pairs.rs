@@ -141,6 +141,7 @@ impl PairList {
 
     /// Lay the same pairs out again in `parts` parts now (springs kept; not counted as a
     /// build): the list is a function of the positions of the last build alone.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn relayout(&mut self, parts: usize) {
         if self.n == 0 || self.parts() == parts.max(1) {
             self.set_parts(parts);
@@ -153,6 +154,7 @@ impl PairList {
     }
 
     /// Parts of the last build.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn parts(&self) -> usize {
         self.bounds.len().saturating_sub(1)
     }
@@ -160,11 +162,6 @@ impl PairList {
     /// `bounds()[q]..bounds()[q + 1]`: the grains of part q.
     pub fn bounds(&self) -> &[u32] {
         &self.bounds
-    }
-
-    /// `groups()[q]..groups()[q + 1]`: the stored pairs whose j is in part q.
-    pub fn groups(&self) -> &[u32] {
-        &self.groups
     }
 
     /// `cross_base()[q]..cross_base()[q + 1]`: the cross-buffer slots of group q's first
@@ -232,10 +229,6 @@ impl PairList {
     /// The positions of the last build (checkpoints rebuild the list from them).
     pub fn x_ref(&self) -> &[V3] {
         &self.x_ref
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.pair_i.is_empty()
     }
 
     /// A rebuild is due when the grain count changed or a grain moved more than skin/2.

@@ -1,6 +1,7 @@
 //! `DemSimulation`: a settled column plus the collapse wall, driven by the runner through
 //! [`Simulation`].
 
+#[cfg(any(test, feature = "test-support"))]
 use super::chunks::Chunks;
 use super::grains::Grains;
 use super::packing::{self, Packing, Porosity};
@@ -158,17 +159,19 @@ impl DemSimulation {
 
     /// Fix the work split of the parallel passes (`None`: from the work and the thread
     /// count). For tests and profiling: the bits are the same for any split.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
         self.solver.set_chunks(chunks);
     }
 
     /// Use the scalar pair kernel, not the vectorised one (tests: the same bits).
-    #[doc(hidden)]
+    #[cfg(any(test, feature = "test-support"))]
     pub fn use_scalar_pair_kernel(&mut self) {
         self.solver.use_scalar_pair_kernel();
     }
 
     /// Mutable access for tests and setups that prescribe initial velocities.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn velocities_mut(&mut self) -> &mut [[f64; 3]] {
         &mut self.solver.grains_mut().vel
     }

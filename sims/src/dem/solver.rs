@@ -249,12 +249,14 @@ impl Solver {
     /// Take the scalar pair kernel instead of the vectorised batches (tests: both give the
     /// same bits). The shared dashpot coefficients are dropped, so the pair pass computes
     /// them per pair from the reduced mass, as the batches' setup did once.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn use_scalar_pair_kernel(&mut self) {
         self.pair_law.eta = None;
     }
 
     /// Fix the work split (`None`: from the work and the thread count); the pair list is
     /// laid out again at once if its number of parts changes. Never changes the bits.
+    #[cfg(any(test, feature = "test-support"))]
     pub fn set_chunks(&mut self, chunks: Option<Chunks>) {
         self.chunks = chunks;
         self.pairs.relayout(self.split().parts);
@@ -313,7 +315,6 @@ impl Solver {
             wall: &self.wall,
             t: self.time,
             dt: self.dt,
-            gravity: self.gravity,
             kick: Kick {
                 half_dt: 0.5 * self.dt,
                 omega_factor: self.omega_factor,

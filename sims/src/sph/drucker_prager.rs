@@ -17,11 +17,6 @@ pub fn k_c(c: f64, phi: f64) -> f64 {
     6.0 * c * phi.cos() / (3f64.sqrt() * (3.0 - phi.sin()))
 }
 
-/// Eq. (7): f = √J₂ + α_φ I₁ − k_c [Pa].
-pub fn yield_function(sigma: &Sym, alpha_phi: f64, k_c: f64) -> f64 {
-    j2(sigma).sqrt() + alpha_phi * trace(sigma) - k_c
-}
-
 /// Material constants of the elastoplastic law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DruckerPrager {
@@ -41,6 +36,12 @@ pub struct DruckerPrager {
 const YIELD_TOL_PA: f64 = 1e-4;
 
 impl DruckerPrager {
+    /// Eq. (7): f = √J₂ + α_φ I₁ − k_c [Pa], from √J₂ and I₁ = tr σ.
+    #[inline]
+    pub fn yield_function(&self, sqrt_j2: f64, i1: f64) -> f64 {
+        sqrt_j2 + self.alpha_phi * i1 - self.k_c
+    }
+
     pub fn from_material(m: &MaterialSpec) -> Self {
         let phi = m.friction_deg.to_radians();
         Self {
@@ -75,7 +76,7 @@ impl DruckerPrager {
     pub fn plastic_rate(&self, sigma: &Sym, eps_dot: &Sym) -> (Sym, f64) {
         let s = deviator(sigma);
         let sqrt_j2 = (0.5 * ddot(&s, &s)).sqrt();
-        let f = sqrt_j2 + self.alpha_phi * trace(sigma) - self.k_c;
+        let f = self.yield_function(sqrt_j2, trace(sigma));
         if f < -YIELD_TOL_PA || sqrt_j2 <= 0.0 {
             return ([0.0; 6], 0.0);
         }
@@ -199,14 +200,14 @@ mod tests {
         let sj = 3.0 * m.alpha_phi * p;
         let s: Sym = [0.0, 0.0, 0.0, sj, 0.0, 0.0];
         let sigma = [-p, -p, -p, s[3], 0.0, 0.0];
-        assert!(yield_function(&sigma, m.alpha_phi, m.k_c).abs() < 1e-9);
+        assert!(m.yield_function(j2(&sigma).sqrt(), trace(&sigma)).abs() < 1e-9);
         let eps: Sym = [1e-3, -2e-3, 5e-4, 3e-3, -1e-3, 2e-3];
         let (pl, ld) = m.plastic_rate(&sigma, &eps);
         assert!(ld > 0.0);
         let el = m.elastic_rate(&eps);
         let dt = 1e-7;
         let next: Sym = std::array::from_fn(|k| sigma[k] + dt * (el[k] + pl[k]));
-        let f1 = yield_function(&next, m.alpha_phi, m.k_c);
+        let f1 = m.yield_function(j2(&next).sqrt(), trace(&next));
         assert!(f1.abs() < 1e-6 * p, "f after = {f1}");
     }
 
@@ -240,7 +241,7 @@ mod tests {
             let trial: Sym = std::array::from_fn(|k| sigma[k] + dt * (el[k] + pl[k] + j[k]));
             let out = m.return_map(&trial);
             let scale = 1.0 + trial.iter().map(|v| v.abs()).fold(0.0, f64::max);
-            let f = yield_function(&out, m.alpha_phi, m.k_c);
+            let f = m.yield_function(j2(&out).sqrt(), trace(&out));
             prop_assert!(f <= 1e-9 * scale, "f = {}", f);
             prop_assert!(trace(&out) <= m.k_c / m.alpha_phi + 1e-9 * scale);
         }
@@ -295,7 +296,7 @@ mod tests {
             let apex = m1.k_c / (3.0 * m1.alpha_phi);
             let out = m1.return_map(&[5.0 * apex, 4.0 * apex, 3.0 * apex, 0.0, 0.0, 0.0]);
             assert_eq!(out, [apex, apex, apex, 0.0, 0.0, 0.0]);
-            assert!((yield_function(&out, m1.alpha_phi, m1.k_c)).abs() <= 1e-12 * apex);
+            assert!((m1.yield_function(j2(&out).sqrt(), trace(&out))).abs() <= 1e-12 * apex);
         }
     }
 
@@ -308,7 +309,7 @@ mod tests {
         // s = k (2, −1, −1): √J₂ = √3 k on the cone = 3 α_φ p.
         let k = 3.0 * m.alpha_phi * p / 3f64.sqrt();
         let sigma: Sym = [-p + 2.0 * k, -p - k, -p - k, 0.0, 0.0, 0.0];
-        assert!(yield_function(&sigma, m.alpha_phi, m.k_c).abs() < 1e-9 * p);
+        assert!(m.yield_function(j2(&sigma).sqrt(), trace(&sigma)).abs() < 1e-9 * p);
         let expected = -p * (1.0 - 2.0 * 3f64.sqrt() * m.alpha_phi);
         assert!(expected > 0.0 && (sigma[0] - expected).abs() < 1e-9 * p);
         let back = m.return_map(&sigma);

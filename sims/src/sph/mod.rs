@@ -18,18 +18,18 @@
 //! with Coulomb friction tan φ bought by the particle's own weight ([`floor_contact`]).
 
 pub mod bench;
-pub mod drucker_prager;
-pub mod floor_contact;
-pub mod gray2001_artificial_stress;
+pub(crate) mod drucker_prager;
+pub(crate) mod floor_contact;
+pub(crate) mod gray2001_artificial_stress;
 pub mod kernel;
-pub mod lattice;
-pub mod monaghan_artificial_viscosity;
-pub mod rates;
+pub(crate) mod lattice;
+pub(crate) mod monaghan_artificial_viscosity;
+pub(crate) mod rates;
 pub mod scene;
 pub mod simulation;
-pub mod state;
-pub mod tensor;
-pub mod timestep;
+pub(crate) mod state;
+pub(crate) mod tensor;
+pub(crate) mod timestep;
 
 pub use bench::bench;
 pub use scene::{EffectsSpec, InitialStress, LayersSpec, MaterialSpec, NumericsSpec, SphScene};

@@ -16,23 +16,21 @@ pub fn phi_ij(h: f64, vx: f64, r2: f64) -> f64 {
 }
 
 impl ArtificialViscosity {
-    /// Π_ij = (−α_Π c φ_ij + β_Π φ_ij²) / ρ̄_ij if v_ij·x_ij < 0, else 0 [m²/s²·m³/kg = Pa·m⁶/kg²].
-    /// `vx` = v_ij·x_ij, `r2` = |x_ij|², `rho_bar` = (ρ_i + ρ_j)/2.
-    #[inline]
-    pub fn pi_ij(&self, vx: f64, r2: f64, rho_bar: f64) -> f64 {
-        if vx >= 0.0 {
-            return 0.0;
-        }
-        self.pi_from_phi(vx, phi_ij(self.h, vx, r2), rho_bar)
-    }
-
-    /// [`Self::pi_ij`] with φ_ij already computed (the sweep needs φ for Eq. 17 anyway).
+    /// Π_ij = (−α_Π c φ_ij + β_Π φ_ij²) / ρ̄_ij if v_ij·x_ij < 0, else 0 [m²/s²·m³/kg = Pa·m⁶/kg²],
+    /// with φ_ij already computed ([`phi_ij`]; the sweep needs it for Eq. 17 anyway).
+    /// `vx` = v_ij·x_ij, `rho_bar` = (ρ_i + ρ_j)/2.
     #[inline]
     pub fn pi_from_phi(&self, vx: f64, phi: f64, rho_bar: f64) -> f64 {
         if vx >= 0.0 {
             return 0.0;
         }
         (-self.alpha * self.c * phi + self.beta * phi * phi) / rho_bar
+    }
+
+    /// Π_ij from `vx` and `r2` = |x_ij|² (the tests' form of [`Self::pi_from_phi`]).
+    #[cfg(test)]
+    pub fn pi_ij(&self, vx: f64, r2: f64, rho_bar: f64) -> f64 {
+        self.pi_from_phi(vx, phi_ij(self.h, vx, r2), rho_bar)
     }
 }
 

@@ -620,6 +620,7 @@ impl SphSimulation {
     }
 
     /// Set every soil velocity (tests: momentum conservation from a random field).
+    #[cfg(any(test, feature = "test-support"))]
     pub fn set_velocities(&mut self, f: impl Fn(usize, [f64; 3]) -> [f64; 3]) {
         for i in 0..self.n_soil {
             self.p.v[i] = f(i, self.p.x[i]);
@@ -629,6 +630,7 @@ impl SphSimulation {
 
     /// Switch gravity and the ghost floor off (verification in free space, e.g. momentum
     /// conservation; combine with `wall.motion = "release"` for no walls at all).
+    #[cfg(any(test, feature = "test-support"))]
     pub fn without_gravity_and_floor(mut self) -> Self {
         self.params.gravity = 0.0;
         self.params.floor = false;

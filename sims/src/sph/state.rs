@@ -31,10 +31,6 @@ impl Columns {
         self.x.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
-    }
-
     pub fn truncate(&mut self, n: usize) {
         self.x.truncate(n);
         self.v.truncate(n);
