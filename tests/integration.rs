@@ -8,6 +8,7 @@ mod cli_run;
 mod lammps_cross;
 mod lammps_import;
 mod packing_source;
+mod preset_bits;
 mod report_cli;
 mod report_outputs;
 mod report_snapshots;

@@ -124,16 +124,6 @@ impl ContactLaw {
         }
     }
 
-    /// Normal dashpot coefficient η_n for reduced mass `m_eff` [N s/m].
-    pub fn eta_n(&self, m_eff: f64) -> f64 {
-        match self.damping {
-            DampingModel::None => 0.0,
-            DampingModel::Viscous { beta_n, .. } => {
-                linear::dashpot_coefficient(beta_n, m_eff, self.k_n())
-            }
-        }
-    }
-
     /// Evaluate the law for one touching contact (`overlap` > 0), updating its tangential
     /// spring `history` (force on i, rotated into the current tangent plane) and, with the
     /// rolling spring, its rolling displacement `roll` in place: the law resolved for this
