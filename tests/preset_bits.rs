@@ -100,12 +100,8 @@ fn sph_bits(scene: &SphScene) -> u64 {
 
 #[test]
 fn every_preset_keeps_its_bits() {
-    let all = presets::quick()
-        .iter()
-        .chain(presets::paper())
-        .chain(presets::release());
     let mut table = String::new();
-    for (name, text) in all {
+    for (name, text) in presets::all() {
         let path = std::path::Path::new(name);
         let src = SceneSource::from_text(path, text.to_string(), &[]).expect("preset parses");
         let bits = match src.method().expect("method") {

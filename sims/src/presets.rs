@@ -47,14 +47,14 @@ pub fn release() -> &'static [(&'static str, &'static str)] {
     ]
 }
 
+/// Every preset: the quick, paper and release ones, in that order.
+pub fn all() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
+    quick().iter().chain(paper()).chain(release())
+}
+
 /// A preset by name.
 pub fn find(name: &str) -> Option<&'static str> {
-    quick()
-        .iter()
-        .chain(paper())
-        .chain(release())
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
+    all().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
 #[cfg(test)]
@@ -62,11 +62,7 @@ mod tests {
     /// Every embedded preset names itself and its method, so the sweep can label runs.
     #[test]
     fn presets_are_named_after_their_files() {
-        let all = super::quick()
-            .iter()
-            .chain(super::paper())
-            .chain(super::release());
-        for (name, text) in all {
+        for (name, text) in super::all() {
             assert!(text.contains(&format!("name = \"{name}\"")), "{name}");
             let method = if name.contains("-sph-") { "sph" } else { "dem" };
             assert!(text.contains(&format!("method = \"{method}\"")), "{name}");
