@@ -10,10 +10,10 @@ macro_rules! preset {
     };
 }
 
-/// Small scenes that each finish in 5 to 100 s on 2 cores (README, *Cost of the presets*):
-/// the paper's physics, except that the DEM ones use rolling friction for the rotational
-/// resistance, since the paper's angular-velocity factor never lets a deposit come to rest
-/// (README, *The DEM deposit creeps*).
+/// Small scenes that each finish in 5 to 100 s on 2 cores (docs/performance.md, *What each
+/// preset costs*): the paper's physics, except that the DEM ones use rolling friction for the
+/// rotational resistance, since the paper's angular-velocity factor never lets a deposit come
+/// to rest (docs/rotational-resistance.md, *A decay alone gives no deposit at rest*).
 pub fn quick() -> &'static [(&'static str, &'static str)] {
     &[
         preset!("quick-sph-a0.55"),

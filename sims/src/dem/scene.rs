@@ -7,8 +7,8 @@ use super::contact::linear::{
     contact_duration, damping_ratio_from_restitution, dashpot_coefficient, series_stiffness,
 };
 use crate::scene::common::{
-    check_layer_tags, check_time_step, CostEstimate, FieldError, GeometrySpec, OutputSpec,
-    SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec, MAX_PARTICLES,
+    check_layer_tags, check_time_step, in_range, positive, CostEstimate, FieldError, GeometrySpec,
+    OutputSpec, SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec, MAX_PARTICLES,
 };
 use serde::{Deserialize, Serialize};
 
@@ -372,22 +372,6 @@ impl DemScene {
             (WallMotion::Radial, None) => w.midi_number_or_default(),
         };
         (u, i)
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), FieldError> {
-    if v > 0.0 && v.is_finite() {
-        Ok(())
-    } else {
-        Err(FieldError::new(field, v, "a finite number > 0"))
-    }
-}
-
-fn in_range(field: &str, v: f64, lo: f64, hi: f64, expected: &str) -> Result<(), FieldError> {
-    if v >= lo && v <= hi && v.is_finite() {
-        Ok(())
-    } else {
-        Err(FieldError::new(field, v, expected))
     }
 }
 

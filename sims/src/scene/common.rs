@@ -34,6 +34,42 @@ impl FieldError {
     }
 }
 
+// The range checks every spec's validation is written with.
+
+/// `Ok` if `ok`, else the error naming `field`, its `value` and the valid range `expected`.
+pub fn check(
+    ok: bool,
+    field: &str,
+    value: impl ToString,
+    expected: &str,
+) -> Result<(), FieldError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(FieldError::new(field, value, expected))
+    }
+}
+
+/// `v` is a finite number > 0.
+pub fn finite_pos(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// `v` is a finite number ≥ 0.
+pub fn finite_nonneg(v: f64) -> bool {
+    v.is_finite() && v >= 0.0
+}
+
+/// [`check`] that `v` is a finite number > 0.
+pub fn positive(field: &str, v: f64) -> Result<(), FieldError> {
+    check(finite_pos(v), field, v, "a finite number > 0")
+}
+
+/// [`check`] that `v` is finite and in [lo, hi].
+pub fn in_range(field: &str, v: f64, lo: f64, hi: f64, expected: &str) -> Result<(), FieldError> {
+    check(v >= lo && v <= hi && v.is_finite(), field, v, expected)
+}
+
 /// Which solver a scene runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -104,7 +140,7 @@ impl GeometrySpec {
             ));
         }
         let r = self.r_i_m;
-        if !(r.is_finite() && r > 0.0) {
+        if !finite_pos(r) {
             return Err(FieldError::new("geometry.r_i_m", r, "a radius > 0 [m]"));
         }
         Ok(())
@@ -204,7 +240,7 @@ impl WallSpec {
     /// Check the ranges of `[wall]` every method shares: u_r > 0, I in (0, 1], d_p > 0 (a
     /// method may bound u_r further before it calls this).
     pub fn check(&self) -> Result<(), FieldError> {
-        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let pos = finite_pos;
         if let Some(u) = self.u_r_m_per_s {
             if !pos(u) {
                 return Err(FieldError::new(
@@ -366,7 +402,7 @@ pub trait SceneSpec: serde::de::DeserializeOwned + Serialize + Clone + Send + Sy
 /// The `[wall]`, `[stop]` and `[output]` rules every method shares, checked by the loader
 /// after the method's own [`SceneSpec::validate`] (so a method may be stricter first).
 pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
-    let pos = |v: f64| v.is_finite() && v > 0.0;
+    let pos = finite_pos;
     let w = s.wall();
     w.check()?;
     if let (Some(u), Some(i)) = (w.u_r_m_per_s, w.midi_number) {

@@ -5,8 +5,9 @@
 
 use super::{lattice, timestep};
 use crate::scene::common::{
-    check_layer_tags, check_time_step, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec,
-    SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec, MAX_PARTICLES,
+    check, check_layer_tags, check_time_step, finite_nonneg, finite_pos, CostEstimate, FieldError,
+    GeometrySpec, Method, OutputSpec, SceneHeader, SceneSpec, StopSpec, WallMotion, WallSpec,
+    MAX_PARTICLES,
 };
 use crate::scene::limits;
 use serde::{Deserialize, Serialize};
@@ -355,22 +356,6 @@ impl SphScene {
         self.wall
             .collapse_duration_s(&self.geometry, self.midi_grain_size())
     }
-}
-
-fn check(ok: bool, field: &str, value: impl ToString, expected: &str) -> Result<(), FieldError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(FieldError::new(field, value, expected))
-    }
-}
-
-fn finite_pos(v: f64) -> bool {
-    v.is_finite() && v > 0.0
-}
-
-fn finite_nonneg(v: f64) -> bool {
-    v.is_finite() && v >= 0.0
 }
 
 impl SceneSpec for SphScene {
