@@ -411,12 +411,11 @@ fn compute_with<const DD: bool>(
             sweep::<$av, $as_, $pl, $ja, DD>(f, nl, hp, p, out)
         };
     }
-    match (
-        fx.artificial_viscosity,
-        fx.artificial_stress,
-        fx.plasticity,
-        fx.jaumann,
-    ) {
+    // The artificial stress acts only in pairs with a tensile particle (R ≠ 0): with none in
+    // this state its term adds nothing to any pair, so the sweep runs without it, to the same
+    // bits and without its per-pair tests.
+    let stress = fx.artificial_stress && f.tensile.is_some_and(|t| t.contains(&true));
+    match (fx.artificial_viscosity, stress, fx.plasticity, fx.jaumann) {
         (false, false, false, false) => go!(false, false, false, false),
         (false, false, false, true) => go!(false, false, false, true),
         (false, false, true, false) => go!(false, false, true, false),
@@ -557,15 +556,25 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
         let first = off[i] as usize - base;
         for (&j, slot) in row.iter().zip(&mut slots[first..first + row.len()]) {
             let j = j as usize;
+            let xj = &f.x[j];
+            // |x_ij|² as [`pair`] forms it: a candidate of the list's skin, outside the
+            // support, adds nothing (an empty slot), so its state is not gathered.
+            let e = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+            if j >= f.n_soil {
+                let d2 =
+                    (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
+                acc.touches_wall |= d2 < two_h * two_h;
+            }
+            if r2 >= 4.0 * p.kernel.h * p.kernel.h || r2 == 0.0 {
+                *slot = Slot::default();
+                continue;
+            }
             let r_j = tensile_stress::<AS>(f, j);
             let r_pair = (r_i.is_some() || r_j.is_some())
                 .then(|| (r_i.unwrap_or(&ZERO), r_j.unwrap_or(&ZERO)));
             let (ri, rj) = (r_pair.map(|r| r.0), r_pair.map(|r| r.1));
             if j >= f.n_soil {
-                let xj = &f.x[j];
-                let d2 =
-                    (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
-                acc.touches_wall |= d2 < two_h * two_h;
                 let wall = Image::of(f, d, j, rj, true);
                 pair::<AV, AS, true, DD>(&mut acc, p, xi, &me.v, me.rho, me.sig_over, ri, wall);
                 *slot = Slot::default();
