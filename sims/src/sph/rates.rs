@@ -261,8 +261,8 @@ struct PairTerms {
     tg: [f64; 3],
 }
 
-/// The soil pair (i, j), i < j, formed once by [`pair`]: i's share into `acc`, j's share
-/// returned. ∇_j W_ji = −∇_i W_ij and v_ji = −v_ij, so j gets the same continuity term with
+/// The soil pair (i, j), i < j, inside the support at separation `(x_ij, |x_ij|²)`, formed
+/// once by [`pair_at`]: i's share into `acc`, j's share returned. ∇_j W_ji = −∇_i W_ij and v_ji = −v_ij, so j gets the same continuity term with
 /// m_i, the diffusion flux with its sign reversed (ρ_i − ρ_j) and V_i, and −m_i T_ij ∇_i W_ij
 /// (T is symmetric in i and j: Newton's third law); its velocity gradient is formed from the
 /// stored ∇_i W_ij in [`gather`].
@@ -270,12 +270,11 @@ struct PairTerms {
 fn pair_sym<const AV: bool, const AS: bool, const DD: bool>(
     acc: &mut Acc,
     p: &Params,
+    sep: ([f64; 3], f64),
     i: Image<'_>,
     j: Image<'_>,
 ) -> Slot {
-    let Some(t) = pair::<AV, AS, true, DD>(acc, p, &i.x, &i.v, i.rho, i.sig_over, i.r_as, j) else {
-        return Slot::default();
-    };
+    let t = pair_at::<AV, AS, true, DD>(acc, p, sep, &i.v, i.rho, i.sig_over, i.r_as, j);
     let mut drho = i.mass * t.vg;
     if DD {
         drho -= t.flux * i.vol;
@@ -302,12 +301,45 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
     r_i: Option<&Sym>,
     j: Image<'_>,
 ) -> Option<PairTerms> {
-    let d = [xi[0] - j.x[0], xi[1] - j.x[1], xi[2] - j.x[2]];
-    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let h = p.kernel.h;
-    if r2 >= 4.0 * h * h || r2 == 0.0 {
+    let sep = separation(xi, &j.x);
+    if !in_support(p, sep.1) {
         return None;
     }
+    Some(pair_at::<AV, AS, SOIL_I, DD>(
+        acc, p, sep, vi, rho_i, sig_i_over, r_i, j,
+    ))
+}
+
+/// x_ij = x_i − x_j and |x_ij|².
+#[inline(always)]
+fn separation(xi: &[f64; 3], xj: &[f64; 3]) -> ([f64; 3], f64) {
+    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+    (d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+}
+
+/// Whether a pair at |x_ij|² = `r2` is inside the kernel's support (and not the particle
+/// itself).
+#[inline(always)]
+fn in_support(p: &Params, r2: f64) -> bool {
+    let h = p.kernel.h;
+    !(r2 >= 4.0 * h * h || r2 == 0.0)
+}
+
+/// [`pair`] for a pair already known to be inside the support, at separation
+/// `(x_ij, |x_ij|²)`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_at<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
+    acc: &mut Acc,
+    p: &Params,
+    (d, r2): ([f64; 3], f64),
+    vi: &[f64; 3],
+    rho_i: f64,
+    sig_i_over: &Sym,
+    r_i: Option<&Sym>,
+    j: Image<'_>,
+) -> PairTerms {
+    let h = p.kernel.h;
     let r = r2.sqrt();
     let gw = p.kernel.grad_over_r(r);
     let g = [d[0] * gw, d[1] * gw, d[2] * gw];
@@ -377,7 +409,7 @@ fn pair<const AV: bool, const AS: bool, const SOIL_I: bool, const DD: bool>(
             *a += j.mass * t;
         }
     }
-    Some(terms)
+    terms
 }
 
 /// Compute the rates of every particle in `f` into `out` (same length as `f.x`) from the
@@ -557,16 +589,15 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
         for (&j, slot) in row.iter().zip(&mut slots[first..first + row.len()]) {
             let j = j as usize;
             let xj = &f.x[j];
-            // |x_ij|² as [`pair`] forms it: a candidate of the list's skin, outside the
-            // support, adds nothing (an empty slot), so its state is not gathered.
-            let e = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+            // A candidate of the list's skin, outside the support, adds nothing (an empty
+            // slot), so its state is not gathered.
+            let sep = separation(xi, xj);
             if j >= f.n_soil {
                 let d2 =
                     (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
                 acc.touches_wall |= d2 < two_h * two_h;
             }
-            if r2 >= 4.0 * p.kernel.h * p.kernel.h || r2 == 0.0 {
+            if !in_support(p, sep.1) {
                 *slot = Slot::default();
                 continue;
             }
@@ -576,11 +607,11 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
             let (ri, rj) = (r_pair.map(|r| r.0), r_pair.map(|r| r.1));
             if j >= f.n_soil {
                 let wall = Image::of(f, d, j, rj, true);
-                pair::<AV, AS, true, DD>(&mut acc, p, xi, &me.v, me.rho, me.sig_over, ri, wall);
+                pair_at::<AV, AS, true, DD>(&mut acc, p, sep, &me.v, me.rho, me.sig_over, ri, wall);
                 *slot = Slot::default();
             } else {
                 let soil = Image::of(f, d, j, rj, false);
-                *slot = pair_sym::<AV, AS, DD>(&mut acc, p, Image { r_as: ri, ..me }, soil);
+                *slot = pair_sym::<AV, AS, DD>(&mut acc, p, sep, Image { r_as: ri, ..me }, soil);
             }
         }
         *acc_out = acc;
