@@ -262,10 +262,11 @@ struct PairTerms {
 }
 
 /// The soil pair (i, j), i < j, inside the support at separation `(x_ij, |x_ij|²)`, formed
-/// once by [`pair_at`]: i's share into `acc`, j's share returned. ∇_j W_ji = −∇_i W_ij and v_ji = −v_ij, so j gets the same continuity term with
-/// m_i, the diffusion flux with its sign reversed (ρ_i − ρ_j) and V_i, and −m_i T_ij ∇_i W_ij
-/// (T is symmetric in i and j: Newton's third law); its velocity gradient is formed from the
-/// stored ∇_i W_ij in [`gather`].
+/// once by [`pair_at`]: i's share into `acc`, j's share returned. ∇_j W_ji = −∇_i W_ij and
+/// v_ji = −v_ij, so j gets the same continuity term with m_i, the diffusion flux with its
+/// sign reversed (ρ_i − ρ_j) and V_i, and −m_i T_ij ∇_i W_ij (T is symmetric in i and j:
+/// Newton's third law); its velocity gradient is formed from the stored ∇_i W_ij in
+/// [`gather`].
 #[inline(always)]
 fn pair_sym<const AV: bool, const AS: bool, const DD: bool>(
     acc: &mut Acc,
