@@ -589,14 +589,11 @@ fn rows_pass<const AV: bool, const AS: bool, const DD: bool>(
         let first = off[i] as usize - base;
         for (&j, slot) in row.iter().zip(&mut slots[first..first + row.len()]) {
             let j = j as usize;
-            let xj = &f.x[j];
             // A candidate of the list's skin, outside the support, adds nothing (an empty
             // slot), so its state is not gathered.
-            let sep = separation(xi, xj);
+            let sep = separation(xi, &f.x[j]);
             if j >= f.n_soil {
-                let d2 =
-                    (xi[0] - xj[0]).powi(2) + (xi[1] - xj[1]).powi(2) + (xi[2] - xj[2]).powi(2);
-                acc.touches_wall |= d2 < two_h * two_h;
+                acc.touches_wall |= sep.1 < two_h * two_h;
             }
             if !in_support(p, sep.1) {
                 *slot = Slot::default();
