@@ -422,3 +422,58 @@ fn check_of_several_scenes_prints_one_table() {
     );
     assert!(String::from_utf8_lossy(&o.stdout).contains("quick-sph-a2"));
 }
+
+/// A scene's `[scene.reference]` is printed beside the run's result, with the difference;
+/// a `--set` that changes the column drops it (and so the line).
+#[test]
+fn a_run_prints_its_result_beside_the_scenes_reference() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/quick-sph-release-a2.toml"
+    ))
+    .unwrap()
+    .replace("aspect_ratio = 2.0", "aspect_ratio = 1.0")
+    .replace("kinetic_energy_fraction = 2e-4", "kinetic_energy_fraction = 0.01")
+    .replace(
+        "name = \"quick-sph-release-a2\"\n",
+        "name = \"small\"\n\n[scene.reference]\noverrides = [\"material.bulk_modulus_pa=5e6\"]\n\
+         measured_in = \"nowhere\"\nrepose_deg = 20.0\nfinal_height_ratio = 0.5\nrunout_ratio = 1.0\n",
+    );
+    let path = scene("small-with-reference.toml", &text);
+    let dir = std::env::temp_dir().join(format!("talus-cli-ref-{}", std::process::id()));
+    let run = |out: &str, sets: &[&str]| {
+        let out = dir.join(out);
+        let mut args = vec!["run", path.to_str().unwrap(), "--quiet", "--force", "--out"];
+        args.push(out.to_str().unwrap());
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = talus(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        (String::from_utf8_lossy(&o.stdout).into_owned(), summary)
+    };
+    let (stdout, s) = run("kept", &["output.frames=2"]);
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let line = format!(
+        "small: without its shortcuts (material.bulk_modulus_pa=5e6) the same column gave \
+         h_f/r_i = 0.5000, (r_f - r_i)/r_i = 1.0000, repose angle = 20.00 deg (measured, \
+         nowhere); this run differs by {:+.4}, {:+.4}, {:+.2} deg",
+        f("final_height_ratio") - 0.5,
+        f("runout_ratio") - 1.0,
+        f("repose_angle_deg") - 20.0
+    );
+    assert!(stdout.contains(&line), "{line}\nnot in:\n{stdout}");
+    let (stdout, _) = run("dropped", &["output.frames=2", "material.friction_deg=29"]);
+    assert!(stdout.contains("small: complete after"), "{stdout}");
+    assert!(!stdout.contains("without its shortcuts"), "{stdout}");
+    // The run directory's scene.toml says the same: `talus report` reads it there.
+    let kept = |d: &str| {
+        std::fs::read_to_string(dir.join(d).join("scene.toml"))
+            .unwrap()
+            .contains("[scene.reference]")
+    };
+    assert!(kept("kept") && !kept("dropped"));
+}

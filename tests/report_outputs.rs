@@ -303,3 +303,62 @@ fn the_front_and_density_series_come_from_history_csv_when_it_has_them() {
     let svg = std::fs::read_to_string(out.join("figures/frame_series_sph-a2.svg")).unwrap();
     assert!(svg.contains("density"), "no density panel");
 }
+
+/// A scene that states its column's deposit without its shortcuts (`[scene.reference]`)
+/// gets each result beside it, in report.json and index.html; a malformed one is refused
+/// with the file named.
+#[test]
+fn a_scene_reference_is_reported_beside_the_run() {
+    let base = fresh("report_reference");
+    let (quick, plain) = (base.join("quick-sph-a1"), base.join("sph-a2"));
+    write_run(&quick, &SyntheticRun::new(Method::Sph, 1.0, 27.0, 1)).unwrap();
+    write_run(&plain, &SyntheticRun::new(Method::Sph, 2.0, 25.0, 2)).unwrap();
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(quick.join("summary.json")).unwrap())
+            .unwrap();
+    let scene = std::fs::read_to_string(quick.join("scene.toml")).unwrap();
+    let table = "\n[scene.reference]\noverrides = [\"material.bulk_modulus_pa=5e6\", \"wall.midi_number=1e-3\"]\n\
+                 measured_in = \"docs/measured/quick-shortcuts/x\"\nrepose_deg = 25.5\n\
+                 final_height_ratio = 0.75\nruns_out = 0\nrunout_ratio = 0.6\n";
+    // An unknown key is refused, naming the file.
+    std::fs::write(quick.join("scene.toml"), format!("{scene}{table}")).unwrap();
+    let (ok, stderr, _, _) = report(&[quick.clone(), plain.clone()], &base.join("bad"));
+    assert!(!ok);
+    assert!(
+        stderr.contains("quick-sph-a1/scene.toml: [scene.reference]")
+            && stderr.contains("runs_out"),
+        "{stderr}"
+    );
+    std::fs::write(
+        quick.join("scene.toml"),
+        format!("{scene}{}", table.replace("runs_out = 0\n", "")),
+    )
+    .unwrap();
+    let (ok, stderr, json, html) = report(&[quick, plain], &base.join("out"));
+    assert!(ok, "{stderr}");
+    let runs = json["report"]["runs"].as_array().unwrap();
+    let r = &runs[0]["reference"];
+    let diff = |k: &str, reference: f64| summary[k].as_f64().unwrap() - reference;
+    assert_eq!(
+        r["repose_diff_deg"].as_f64(),
+        Some(diff("repose_angle_deg", 25.5))
+    );
+    assert_eq!(
+        r["final_height_diff"].as_f64(),
+        Some(diff("final_height_ratio", 0.75))
+    );
+    assert_eq!(r["runout_diff"].as_f64(), Some(diff("runout_ratio", 0.6)));
+    assert_eq!(r["measured_in"], "docs/measured/quick-shortcuts/x");
+    assert!(
+        runs[1]["reference"].is_null(),
+        "a scene without one has none"
+    );
+    assert!(html.contains("What the scenes' shortcuts cost"));
+    let row = format!(
+        "<td>{:.2}, 25.50, <b>{:+.2}</b></td>",
+        summary["repose_angle_deg"].as_f64().unwrap(),
+        diff("repose_angle_deg", 25.5)
+    );
+    assert!(html.contains(&row), "{row} not in the page");
+    assert!(html.contains("<code>material.bulk_modulus_pa=5e6 wall.midi_number=1e-3</code>"));
+}

@@ -131,6 +131,42 @@ fn runs_tables(h: &mut String, report: &Report) {
     h.push_str("</table></div>\n<p>In brackets: for a quasi-static run, Eqs. 21–26 at its a and its fitted α_r; for a dynamic (wall-released) run, Lube et al. 2004 at its a (runout 1.24 a for a ≤ 1.7, else 1.6 a^(1/2); d/V^(1/3) = 1.05 a^0.55), which gives no h_f or ΔE. Dynamic runs are left out of the α_r summary and the fitted laws above.</p>\n");
 }
 
+/// The runs whose scene states the measured deposit of its column without the scene's
+/// shortcuts (`[scene.reference]`), each beside it: a quick figure is never read as the
+/// paper's.
+fn shortcuts_table(h: &mut String, report: &Report) {
+    let with: Vec<_> = report
+        .runs
+        .iter()
+        .filter_map(|r| r.reference.as_ref().map(|c| (r, c)))
+        .collect();
+    if with.is_empty() {
+        return;
+    }
+    h.push_str("<h3>What the scenes' shortcuts cost</h3>\n<p>Each of these scenes takes shortcuts (a softer soil, a faster wall, …) to run quickly. Its scene states the deposit of the same column without them, measured (<code>[scene.reference]</code>); the difference is this run's value minus that one, with α_r from summary.json in both.</p>\n");
+    h.push_str("<div class=\"wide\"><table><tr><th>run</th><th>without the shortcuts (<code>--set</code>)</th><th>α_r [°]: run, reference, Δ</th><th>h_f/r_i: run, reference, Δ</th><th>(r_f−r_i)/r_i: run, reference, Δ</th><th>measured in</th></tr>\n");
+    for (r, c) in with {
+        let sets: Vec<String> = c.reference.overrides.iter().map(|o| escape(o)).collect();
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td><code>{}</code></td><td>{:.2}, {:.2}, <b>{:+.2}</b></td><td>{:.3}, {:.3}, <b>{:+.3}</b></td><td>{:.3}, {:.3}, <b>{:+.3}</b></td><td>{}</td></tr>",
+            escape(&r.name),
+            sets.join(" "),
+            r.repose_summary_deg,
+            c.reference.repose_deg,
+            c.repose_diff_deg,
+            r.final_height_ratio,
+            c.reference.final_height_ratio,
+            c.final_height_diff,
+            r.runout_ratio,
+            c.reference.runout_ratio,
+            c.runout_diff,
+            escape(&c.reference.measured_in)
+        );
+    }
+    h.push_str("</table></div>\n");
+}
+
 /// Render the page.
 pub fn render(report: &Report, figures: &[Figure]) -> String {
     let mut h = String::new();
@@ -185,6 +221,7 @@ pub fn render(report: &Report, figures: &[Figure]) -> String {
         h.push_str("<p class=\"missing-box\">No simulation runs: only the theory part of the report is drawn.</p>\n");
     } else {
         runs_tables(&mut h, report);
+        shortcuts_table(&mut h, report);
         for r in &report.runs {
             if let Some(toml) = &r.scene_toml {
                 let _ = writeln!(

@@ -5,7 +5,8 @@ use serde::Serialize;
 use crate::error::ReportError;
 use crate::fit::power_law::{fit_power_law, PowerLawFit};
 use crate::fit::repose::{fit_run_repose, ReposeFit};
-use crate::records::{Method, Run};
+use crate::records::reference::{self, SceneReference};
+use crate::records::{Method, Run, Summary};
 use crate::theory::{self, Prediction};
 
 /// The paper's reference values (§3.3, Eq. 23, Fig. 15 text).
@@ -97,6 +98,35 @@ pub struct RunReport {
     pub dynamic: bool,
     /// Lube et al. 2004 at this run's a (dynamic runs only).
     pub lube: Option<LubeComparison>,
+    /// The same column without the scene's shortcuts, as its `[scene.reference]` states the
+    /// measured deposit, and this run's difference from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceComparison>,
+}
+
+/// A run beside the measured deposit of its column without the scene's shortcuts.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReferenceComparison {
+    #[serde(flatten)]
+    pub reference: SceneReference,
+    /// This run's α_r (summary.json's, the surface fit the reference was measured with)
+    /// minus the reference's [°].
+    pub repose_diff_deg: f64,
+    /// This run's h_f/r_i minus the reference's.
+    pub final_height_diff: f64,
+    /// This run's (r_f − r_i)/r_i minus the reference's.
+    pub runout_diff: f64,
+}
+
+impl ReferenceComparison {
+    fn of(reference: SceneReference, s: &Summary) -> Self {
+        Self {
+            repose_diff_deg: s.repose_angle_deg - reference.repose_deg,
+            final_height_diff: s.final_height_ratio - reference.final_height_ratio,
+            runout_diff: s.runout_ratio - reference.runout_ratio,
+            reference,
+        }
+    }
 }
 
 /// A dynamic run beside Lube et al. 2004's laws at its a.
@@ -159,6 +189,10 @@ fn run_report(run: &Run) -> Result<RunReport, ReportError> {
     let repose = fit_run_repose(run)?;
     let th = theory::predict(s.aspect_ratio, repose.angle_deg)?;
     let dynamic = s.wall_motion == "release";
+    let scene_reference = match &run.scene_toml {
+        Some(text) => reference::read(&run.dir, text)?,
+        None => None,
+    };
     let lube = dynamic.then(|| {
         let runout = theory::dynamic::lube_runout(s.aspect_ratio);
         let d = theory::dynamic::lube_d_over_cbrt_v(s.aspect_ratio);
@@ -199,6 +233,7 @@ fn run_report(run: &Run) -> Result<RunReport, ReportError> {
         repose,
         dynamic,
         lube,
+        reference: scene_reference.map(|r| ReferenceComparison::of(r, s)),
     })
 }
 

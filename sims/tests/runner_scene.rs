@@ -201,3 +201,79 @@ fn a_set_that_breaks_a_cross_field_range_is_named_with_the_field_it_breaks() {
         format!("{}:18:1: --set geometry.r_i_m=0.005: material.spacing_m = 0.0025: expected a length in [r_i/40, r_i/4]", p.display())
     );
 }
+
+const REFERENCE: &str = r#"
+[scene.reference]
+overrides = ["material.spacing_m=0.002"]
+measured_in = "docs/measured/quick-shortcuts/toy"
+repose_deg = 25.5
+final_height_ratio = 0.55
+runout_ratio = 0.31
+"#;
+
+/// The toy scene with a `[scene.reference]` table after its `[scene]` table.
+fn with_reference(table: &str) -> String {
+    TOY_TOML.replace("seed = 7\n", &format!("seed = 7\n{table}"))
+}
+
+#[test]
+fn a_reference_is_kept_as_written_and_dropped_by_a_set_that_changes_the_run() {
+    let dir = temp_dir("scene-reference");
+    let p = write(&dir, "toy.toml", &with_reference(REFERENCE));
+    let load = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        load_file::<ToyScene>(&p, &sets).unwrap().scene.reference
+    };
+    let r = load(&[]).expect("the reference as written");
+    assert_eq!(
+        (
+            r.overrides.as_slice(),
+            r.repose_deg,
+            r.final_height_ratio,
+            r.runout_ratio
+        ),
+        (
+            &["material.spacing_m=0.002".to_string()][..],
+            25.5,
+            0.55,
+            0.31
+        )
+    );
+    // Output and the name cannot change the deposit; the reference's own keys rewrite it.
+    assert!(load(&["output.frames=3", "scene.name=x"]).is_some());
+    assert_eq!(
+        load(&["scene.reference.repose_deg=26"]).map(|r| r.repose_deg),
+        Some(26.0)
+    );
+    // Anything else makes a different column from the one measured.
+    for set in [
+        "material.repose_deg=25",
+        "wall.u_r_m_per_s=0.01",
+        "scene.seed=1",
+    ] {
+        assert_eq!(load(&[set]), None, "--set {set}");
+    }
+}
+
+#[test]
+fn a_bad_reference_names_its_field_and_range() {
+    // The file's lines: [scene] 2, [scene.reference] 6, overrides 7, repose_deg 9.
+    let cases = [
+        ("repose_deg = 25.5", "repose_deg = 95.0", ":9:1: scene.reference.repose_deg = 95: expected an angle in (0, 90) [°]"),
+        ("final_height_ratio = 0.55", "final_height_ratio = 0.0", ":10:1: scene.reference.final_height_ratio = 0: expected a finite number > 0"),
+        ("runout_ratio = 0.31", "runout_ratio = -1.0", ":11:1: scene.reference.runout_ratio = -1: expected a finite number ≥ 0"),
+        ("overrides = [\"material.spacing_m=0.002\"]", "overrides = []", ":7:1: scene.reference.overrides = []: expected one `key.path=value` or more"),
+        ("overrides = [\"material.spacing_m=0.002\"]", "overrides = [\"output.frames=2\"]", ":7:1: scene.reference.overrides = output.frames=2: expected `key.path=value` of a key outside [output]"),
+    ];
+    for (from, to, want) in cases {
+        let (msg, kind, _) = err(&with_reference(&REFERENCE.replace(from, to)), &[]);
+        assert_eq!(kind, SceneErrorKind::Invalid, "{msg}");
+        assert!(msg.contains(want), "{to}: {msg}");
+    }
+    let (msg, kind, _) = err(
+        &with_reference(&REFERENCE.replace("runout_ratio = 0.31\n", "")),
+        &[],
+    );
+    assert_eq!(kind, SceneErrorKind::Schema);
+    assert!(msg.contains("runout_ratio"), "{msg}");
+}

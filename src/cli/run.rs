@@ -22,7 +22,7 @@ use std::sync::Arc;
 use talus_sims::dem::{DemScene, DemSimulation};
 use talus_sims::output::Summary;
 use talus_sims::runner::{resume_scene, run_scene, RunError, RunOptions};
-use talus_sims::scene::{Method, SceneSource, SceneSpec};
+use talus_sims::scene::{Method, ReferenceSpec, SceneSource, SceneSpec};
 use talus_sims::sim::{Checkpoint, SetupError, SetupOptions, Simulation};
 use talus_sims::sph::{SphScene, SphSimulation};
 
@@ -145,7 +145,31 @@ pub fn main(args: Args) -> CliResult {
         summary.dissipated_energy_ratio,
         out.display()
     );
+    if let Some(r) = reference_of(&source) {
+        let _ = writeln!(
+            std::io::stdout(),
+            "{}: without its shortcuts ({}) the same column gave h_f/r_i = {:.4}, \
+             (r_f - r_i)/r_i = {:.4}, repose angle = {:.2} deg (measured, {}); this run differs \
+             by {:+.4}, {:+.4}, {:+.2} deg",
+            summary.scene,
+            r.overrides.join(" "),
+            r.final_height_ratio,
+            r.runout_ratio,
+            r.repose_deg,
+            r.measured_in,
+            summary.final_height_ratio - r.final_height_ratio,
+            summary.runout_ratio - r.runout_ratio,
+            summary.repose_angle_deg - r.repose_deg,
+        );
+    }
     Ok(())
+}
+
+/// The scene's `[scene.reference]` as run (the loader has dropped it if a `--set` changed
+/// the column).
+fn reference_of(source: &SceneSource) -> Option<ReferenceSpec> {
+    let value = source.table().get("scene")?.get("reference")?;
+    value.clone().try_into().ok()
 }
 
 /// SIGINT, SIGTERM and SIGHUP set `flag` (the runner checkpoints and stops) and record

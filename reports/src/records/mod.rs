@@ -1,6 +1,7 @@
 //! Reading run directories: only the files of docs/run-directory.md, never solver internals.
 
 pub mod csv;
+pub mod reference;
 pub mod summary;
 pub mod vtu;
 

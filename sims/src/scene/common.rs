@@ -99,6 +99,71 @@ pub struct SceneHeader {
     /// Seed of every random choice (DEM pluviation, jitter). Same seed, same bits.
     #[serde(default)]
     pub seed: u64,
+    /// What the scene's shortcuts cost, measured (the quick presets): the deposit of the same
+    /// column without them. `talus report` prints each result of the scene beside it. A
+    /// `--set` of a key outside `[output]` drops it, since it was measured for the scene as
+    /// written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceSpec>,
+}
+
+/// `[scene.reference]`: the same column without the scene's shortcuts, as measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// The `--set` arguments that undo the scene's shortcuts (e.g.
+    /// `"material.bulk_modulus_pa=5e6"`). The table states the measured deposit of the scene
+    /// as written, which `talus run` and `talus report` print beside each result: a `--set`
+    /// of a key outside `[output]` drops it.
+    pub overrides: Vec<String>,
+    /// Where the measured pair of runs is kept (a directory of the repository).
+    pub measured_in: String,
+    /// α_r of the reference run.
+    pub repose_deg: f64,
+    /// h_f/r_i of the reference run.
+    pub final_height_ratio: f64,
+    /// (r_f − r_i)/r_i of the reference run.
+    pub runout_ratio: f64,
+}
+
+impl ReferenceSpec {
+    pub fn check(&self) -> Result<(), FieldError> {
+        let f = "scene.reference";
+        check(
+            !self.overrides.is_empty(),
+            &format!("{f}.overrides"),
+            "[]",
+            "one `key.path=value` or more: the shortcuts the reference run undid",
+        )?;
+        for o in &self.overrides {
+            let key = o.split_once('=').map(|(k, _)| k.trim());
+            check(
+                key.is_some_and(|k| !k.is_empty() && !k.starts_with("output.")),
+                &format!("{f}.overrides"),
+                o,
+                "`key.path=value` of a key outside [output] (as `--set` takes it)",
+            )?;
+        }
+        check(
+            !self.measured_in.trim().is_empty(),
+            &format!("{f}.measured_in"),
+            "\"\"",
+            "the directory where the measured runs are kept",
+        )?;
+        check(
+            self.repose_deg > 0.0 && self.repose_deg < 90.0,
+            &format!("{f}.repose_deg"),
+            self.repose_deg,
+            "an angle in (0, 90) [°]",
+        )?;
+        positive(&format!("{f}.final_height_ratio"), self.final_height_ratio)?;
+        check(
+            finite_nonneg(self.runout_ratio),
+            &format!("{f}.runout_ratio"),
+            self.runout_ratio,
+            "a finite number ≥ 0",
+        )
+    }
 }
 
 /// `[geometry]`: the initial column.
@@ -403,6 +468,9 @@ pub trait SceneSpec: serde::de::DeserializeOwned + Serialize + Clone + Send + Sy
 /// after the method's own [`SceneSpec::validate`] (so a method may be stricter first).
 pub fn validate_common<S: SceneSpec>(s: &S) -> Result<(), FieldError> {
     let pos = finite_pos;
+    if let Some(r) = &s.header().reference {
+        r.check()?;
+    }
     let w = s.wall();
     w.check()?;
     if let (Some(u), Some(i)) = (w.u_r_m_per_s, w.midi_number) {

@@ -98,6 +98,18 @@ struct Override {
     value: toml::Value,
 }
 
+impl Override {
+    /// `[scene.reference]` was measured for the scene as written: an override keeps it only
+    /// when it cannot change the deposit (`[output]`, `scene.name`) or writes the reference.
+    fn keeps_reference(&self) -> bool {
+        let k: Vec<&str> = self.key.iter().map(String::as_str).collect();
+        matches!(
+            k.as_slice(),
+            ["output", ..] | ["scene", "name"] | ["scene", "reference", ..]
+        )
+    }
+}
+
 /// A scene file read and parsed, with its `--set` overrides applied, not yet typed.
 #[derive(Debug, Clone)]
 pub struct SceneSource {
@@ -150,6 +162,11 @@ impl SceneSource {
         let mut table = file_table.clone();
         for o in &overrides {
             apply(&mut table, o).map_err(|m| set_error(path, o, m))?;
+        }
+        if overrides.iter().any(|o| !o.keeps_reference()) {
+            if let Some(toml::Value::Table(header)) = table.get_mut("scene") {
+                header.remove("reference");
+            }
         }
         Ok(Self {
             path: path.to_path_buf(),

@@ -12,7 +12,8 @@ pub mod locate;
 pub mod reference;
 
 pub use common::{
-    validate_common, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, SceneHeader,
-    SceneSpec, StopSpec, VtuFormat, WallMotion, WallSpec, DEFAULT_CHECKPOINT_INTERVAL_S, GRAVITY,
+    validate_common, CostEstimate, FieldError, GeometrySpec, Method, OutputSpec, ReferenceSpec,
+    SceneHeader, SceneSpec, StopSpec, VtuFormat, WallMotion, WallSpec,
+    DEFAULT_CHECKPOINT_INTERVAL_S, GRAVITY,
 };
 pub use loader::{load_file, peek_method, Place, SceneError, SceneErrorKind, SceneSource};

@@ -416,13 +416,15 @@ fn reference_of<S: SceneSpec>(method: Method) -> Vec<KeyDoc> {
     // Probes change one key of the whole default scene (a table such as `contact.floor`
     // needs all its keys).
     let mut base = defaults.clone();
-    // The keys of an optional table left out (DEM `effects.layer_tags`) are probed with the
-    // table present, its other keys at 1.
+    // The keys of an optional table left out (DEM `effects.layer_tags`, `scene.reference`)
+    // are probed with the table present, its other keys at 1 (or a string, a list of one).
     for l in leaves.iter().filter(|l| !l.optional) {
         let parent = l.key.rsplit_once('.').map_or("", |(p, _)| p);
         if !parent.is_empty() && get(&defaults, parent).is_none() && get(&base, &l.key).is_none() {
             let one = match l.ty.as_str() {
                 "f64" => toml::Value::Float(1.0),
+                "String" => toml::Value::String("x".into()),
+                "Vec<String>" => toml::Value::Array(vec![toml::Value::String("x.y=1".into())]),
                 _ => toml::Value::Integer(1),
             };
             set_key(&mut base, &l.key, one);
@@ -444,6 +446,7 @@ fn reference_of<S: SceneSpec>(method: Method) -> Vec<KeyDoc> {
             let range = match l.ty.as_str() {
                 "bool" => "true or false".to_string(),
                 "String" => "a string".to_string(),
+                "Vec<String>" => "a list of strings".to_string(),
                 ty => {
                     let numeric = matches!(ty, "f64" | "u32" | "u64");
                     probes(ty, tagged)

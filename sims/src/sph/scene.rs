@@ -258,6 +258,7 @@ impl SphScene {
                 method: Method::Sph,
                 name: Some(format!("paper-sph-a{a}")),
                 seed: 0,
+                reference: None,
             },
             geometry: GeometrySpec {
                 aspect_ratio: a,
