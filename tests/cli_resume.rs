@@ -17,13 +17,16 @@ const SCENE: &str = concat!(
 );
 
 /// A small SPH release collapse that comes to rest after ~1300 steps, with a checkpoint
-/// every 100 steps.
-const SETS: [&str; 5] = [
+/// every 100 steps (in a soil 50x softer than the paper's, with half the step, as the
+/// quasi-static quick presets have it: a quarter of the steps at 5 MPa).
+const SETS: [&str; 7] = [
     "geometry.aspect_ratio=1",
     "stop.kinetic_energy_fraction=0.01",
     "output.checkpoint_every_steps=100",
     "output.frames=5",
     "output.history_rows=40",
+    "material.bulk_modulus_pa=1e5",
+    "numerics.time_step_factor=0.5",
 ];
 
 fn talus() -> Command {

@@ -434,6 +434,9 @@ fn a_run_prints_its_result_beside_the_scenes_reference() {
     .unwrap()
     .replace("aspect_ratio = 2.0", "aspect_ratio = 1.0")
     .replace("kinetic_energy_fraction = 2e-4", "kinetic_energy_fraction = 0.01")
+    // The quasi-static quick presets' soft soil and half step: a quarter of the steps.
+    .replace("bulk_modulus_pa = 5.0e6", "bulk_modulus_pa = 1.0e5")
+    .replace("[numerics]\n", "[numerics]\ntime_step_factor = 0.5\n")
     .replace(
         "name = \"quick-sph-release-a2\"\n",
         "name = \"small\"\n\n[scene.reference]\noverrides = [\"material.bulk_modulus_pa=5e6\"]\n\

@@ -138,6 +138,9 @@ fn remeasuring_a_run_gives_its_summary() {
     );
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_talus"))
         .args(["run", scene, "--out", dir.to_str().unwrap(), "--quiet"])
+        // The quasi-static quick presets' soft soil and half step: a quarter of the steps.
+        .args(["--set", "material.bulk_modulus_pa=1e5"])
+        .args(["--set", "numerics.time_step_factor=0.5"])
         .output()
         .unwrap();
     assert!(

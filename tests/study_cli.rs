@@ -124,6 +124,11 @@ fn a_choice_study_runs_each_value_once_and_tables_it_against_the_scene() {
         out.to_str().unwrap(),
         "--choice",
         "material.friction_deg=20,30,40",
+        // The quasi-static quick presets' soft soil and half step: a quarter of the steps.
+        "--set",
+        "material.bulk_modulus_pa=1e5",
+        "--set",
+        "numerics.time_step_factor=0.5",
     ]);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");

@@ -377,7 +377,8 @@ fn a_collapsing_time_step_is_a_physics_failure_that_keeps_checkpoints_and_frames
 
 // --- the real solvers -------------------------------------------------------------------
 
-/// A small SPH release collapse that comes to rest in ~1300 steps (390 particles).
+/// A small SPH release collapse that comes to rest in ~1300 steps (390 particles, in a soil
+/// 50x softer than the paper's with half the step, as the quasi-static quick presets have it).
 fn sph_scene() -> SphScene {
     let sets: Vec<String> = [
         "geometry.aspect_ratio=1",
@@ -385,6 +386,8 @@ fn sph_scene() -> SphScene {
         "output.checkpoint_every_steps=200",
         "output.frames=4",
         "output.history_rows=30",
+        "material.bulk_modulus_pa=1e5",
+        "numerics.time_step_factor=0.5",
     ]
     .map(String::from)
     .to_vec();
