@@ -100,9 +100,9 @@ pub struct SceneHeader {
     #[serde(default)]
     pub seed: u64,
     /// What the scene's shortcuts cost, measured (the quick presets): the deposit of the same
-    /// column without them. `talus report` prints each result of the scene beside it. A
-    /// `--set` of a key outside `[output]` drops it, since it was measured for the scene as
-    /// written.
+    /// column without them. `talus run` and `talus report` print each result of the scene
+    /// beside it. A `--set` of any key but `[output]`, `scene.name` and the reference's own
+    /// drops it, since it was measured for the scene as written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceSpec>,
 }
@@ -114,7 +114,7 @@ pub struct ReferenceSpec {
     /// The `--set` arguments that undo the scene's shortcuts (e.g.
     /// `"material.bulk_modulus_pa=5e6"`). The table states the measured deposit of the scene
     /// as written, which `talus run` and `talus report` print beside each result: a `--set`
-    /// of a key outside `[output]` drops it.
+    /// of any key but `[output]`, `scene.name` and the reference's own drops it.
     pub overrides: Vec<String>,
     /// Where the measured pair of runs is kept (a directory of the repository).
     pub measured_in: String,
