@@ -9,6 +9,7 @@ mod lammps_cross;
 mod lammps_import;
 mod packing_source;
 mod preset_bits;
+mod quick_shortcuts;
 mod report_cli;
 mod report_outputs;
 mod report_snapshots;
