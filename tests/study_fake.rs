@@ -237,6 +237,45 @@ fn wall_speed_claim_is_tested_from_the_numbers() {
 }
 
 #[test]
+fn richardson_recovers_the_exact_deposit_at_unequal_ratios() {
+    // Δx = 4, 5 and 6.667 mm: ratios 1.25 and 4/3, the shape of a 2.5 / 3.33 / 5 mm study.
+    let knobs = [study::parse_knob_arg("resolution=0.005,0.006666666666666667").unwrap()];
+    let plan = Plan::new(SCENE, Path::new("fake.toml"), &knobs).unwrap();
+    let out = tmp("richardson-unequal");
+    let s = run(&plan, &out, &fake(1.0));
+    let k = &s.knobs[0];
+    let x = k.extrapolation.as_ref().expect("three completed points");
+    let got = x.deposit.expect("all four converge");
+    for (g, e) in [
+        (got.h_f_over_r_i, 0.5),
+        (got.runout_ratio, 1.2),
+        (got.repose_angle_deg, 25.0),
+        (got.dissipated_energy_ratio, 0.8),
+    ] {
+        assert!((g - e).abs() < 1e-9, "{g} vs {e}");
+    }
+    match x.runout_ratio {
+        Extrapolation::Converged {
+            order_p,
+            ratio,
+            coarse_ratio,
+            ..
+        } => {
+            assert!((order_p - 2.0).abs() < 1e-6, "{order_p}");
+            assert!((ratio - 1.25).abs() < 1e-12);
+            assert!((coarse_ratio - 4.0 / 3.0).abs() < 1e-9);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        k.convergence.contains("ratios 1.2500, 1.3333"),
+        "{}",
+        k.convergence
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn a_failed_point_is_reported_and_the_rest_analysed() {
     let knobs = [study::parse_knob_arg("resolution=0.005,0.00625").unwrap()];
     let plan = Plan::new(SCENE, Path::new("fake.toml"), &knobs).unwrap();

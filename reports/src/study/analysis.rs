@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::knob::Knob;
 use super::pareto::pareto_front;
 use super::plan::{Plan, BASE};
-use super::richardson::{constant_ratio_triple, richardson, Extrapolation};
+use super::richardson::{finest_triple, richardson_at, Extrapolation};
 use crate::records::{Method, Summary};
 
 /// Tolerances: relative in h_f and r_f, absolute in α_r [°]. Default 2 %, 2 %, 0.5°.
@@ -169,14 +169,14 @@ pub struct Study {
 
 fn extrapolate(knob: Knob, vals: &[(f64, &str, Deposit)]) -> (Option<KnobExtrapolation>, String) {
     let eta: Vec<f64> = vals.iter().map(|(v, ..)| knob.eta(*v)).collect();
-    let Some((idx, ratio)) = constant_ratio_triple(&eta) else {
+    let Some(idx) = finest_triple(&eta) else {
         return (
             None,
-            "no Richardson extrapolate: it needs three completed points with a constant ratio"
-                .into(),
+            "no Richardson extrapolate: it needs three completed points".into(),
         );
     };
-    let at = |f: fn(&Deposit) -> f64| richardson(idx.map(|i| f(&vals[i].2)), ratio);
+    let at =
+        |f: fn(&Deposit) -> f64| richardson_at(idx.map(|i| f(&vals[i].2)), idx.map(|i| eta[i]));
     let x = KnobExtrapolation {
         points: idx.map(|i| vals[i].1.to_string()),
         h_f_over_r_i: at(|d| d.h_f_over_r_i),
@@ -212,8 +212,18 @@ fn extrapolate(knob: Knob, vals: &[(f64, &str, Deposit)]) -> (Option<KnobExtrapo
     };
     (
         Some(KnobExtrapolation { deposit, ..x }),
-        format!("ratio {ratio:.4}: {}", words.join("; ")),
+        format!("{}: {}", ratios(idx.map(|i| eta[i])), words.join("; ")),
     )
+}
+
+/// "ratio 1.2500" at a constant refinement ratio, "ratios 1.3333, 1.5000" otherwise.
+fn ratios(eta: [f64; 3]) -> String {
+    let (r, r_coarse) = (eta[1] / eta[0], eta[2] / eta[1]);
+    if (r / r_coarse - 1.0).abs() < 1e-6 {
+        format!("ratio {r:.4}")
+    } else {
+        format!("ratios {r:.4}, {r_coarse:.4}")
+    }
 }
 
 /// The study from the plan and each point's summary (`Err(reason)` for a point that did

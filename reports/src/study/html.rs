@@ -31,7 +31,7 @@ pub fn render(study: &Study, svg: &str) -> String {
     let t = &study.tolerance;
     let _ = writeln!(
         h,
-        "<h1>Accuracy–cost study of {}</h1>\n<p>Method {}; one knob at a time around the scene's own point (<code>base</code>). Errors are against the most accurate completed point of each knob (finest resolution, slowest wall, stiffest, smallest time step) and, where three points with a constant ratio converge, against the Richardson extrapolate. Tolerance: {:.1} % in h_f, {:.1} % in r_f, {:.2}° in α_r.</p>",
+        "<h1>Accuracy–cost study of {}</h1>\n<p>Method {}; one knob at a time around the scene's own point (<code>base</code>). Errors are against the most accurate completed point of each knob (finest resolution, slowest wall, stiffest, smallest time step) and, where the three most accurate points converge, against the Richardson extrapolate. Tolerance: {:.1} % in h_f, {:.1} % in r_f, {:.2}° in α_r.</p>",
         escape(&study.scene),
         study.method.label(),
         100.0 * t.h_f_rel,

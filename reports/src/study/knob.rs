@@ -68,7 +68,7 @@ impl Knob {
     /// Default grid as multiples of the scene's own value (always including 1): chosen so a
     /// quick scene's study costs minutes. Resolution and stiffness go coarser/softer from the
     /// scene (cheaper), wall speed faster (cheaper), the time step finer (dt ≤ the stability
-    /// bound), each with a constant ratio so Richardson extrapolation applies.
+    /// bound), each with a constant ratio (Roache's closed form of the Richardson extrapolate).
     pub fn default_factors(self) -> [f64; 3] {
         match self {
             Knob::Resolution => [1.0, 1.25, 1.5625],
