@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::knob::Knob;
 use super::pareto::pareto_front;
 use super::plan::{Plan, BASE};
-use super::richardson::{finest_triple, richardson_at, Extrapolation};
+use super::richardson::{finest_triple, is_constant_ratio, richardson, Extrapolation};
 use crate::records::{Method, Summary};
 
 /// Tolerances: relative in h_f and r_f, absolute in α_r [°]. Default 2 %, 2 %, 0.5°.
@@ -175,8 +175,7 @@ fn extrapolate(knob: Knob, vals: &[(f64, &str, Deposit)]) -> (Option<KnobExtrapo
             "no Richardson extrapolate: it needs three completed points".into(),
         );
     };
-    let at =
-        |f: fn(&Deposit) -> f64| richardson_at(idx.map(|i| f(&vals[i].2)), idx.map(|i| eta[i]));
+    let at = |f: fn(&Deposit) -> f64| richardson(idx.map(|i| f(&vals[i].2)), idx.map(|i| eta[i]));
     let x = KnobExtrapolation {
         points: idx.map(|i| vals[i].1.to_string()),
         h_f_over_r_i: at(|d| d.h_f_over_r_i),
@@ -219,7 +218,7 @@ fn extrapolate(knob: Knob, vals: &[(f64, &str, Deposit)]) -> (Option<KnobExtrapo
 /// "ratio 1.2500" at a constant refinement ratio, "ratios 1.3333, 1.5000" otherwise.
 fn ratios(eta: [f64; 3]) -> String {
     let (r, r_coarse) = (eta[1] / eta[0], eta[2] / eta[1]);
-    if (r / r_coarse - 1.0).abs() < 1e-6 {
+    if is_constant_ratio(eta) {
         format!("ratio {r:.4}")
     } else {
         format!("ratios {r:.4}, {r_coarse:.4}")

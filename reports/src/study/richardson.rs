@@ -44,20 +44,15 @@ impl Extrapolation {
     }
 }
 
-/// Roache (1998) Eq. 5.4.1 with Richardson's f₀: with ε₂₁ = f₂ − f₁, ε₃₂ = f₃ − f₂ and
-/// q = ε₃₂ / ε₂₁ = rᵖ, the observed order is p = ln q / ln r and
-/// f₀ = f₁ − ε₂₁ / (q − 1) (= f₁ + (f₁ − f₂)/(rᵖ − 1)). Needs q > 1 (p > 0): q ≤ 0 is
-/// oscillatory convergence, 0 < q ≤ 1 is no convergence.
-/// `f` = [f₁, f₂, f₃] from the finest (smallest η) to the coarsest; `ratio` = r > 1.
-pub fn richardson(f: [f64; 3], ratio: f64) -> Extrapolation {
-    richardson_at(f, [1.0, ratio, ratio * ratio])
-}
-
-/// The same from f at any η₁ < η₂ < η₃. With r = η₂/η₁ and r' = η₃/η₂, f = f₀ + C ηᵖ gives
-/// q = ε₃₂ / ε₂₁ = rᵖ (r'ᵖ − 1)/(rᵖ − 1), which grows with p from ln r' / ln r at p → 0
-/// (Celik et al. 2008, Eq. 3, solved here by bisection instead of their fixed point), and
-/// f₀ = f₁ − ε₂₁ / (rᵖ − 1) (their Eq. 4). A constant ratio takes Roache's closed form.
-pub fn richardson_at(f: [f64; 3], eta: [f64; 3]) -> Extrapolation {
+/// The limit from f = [f₁, f₂, f₃] at η₁ < η₂ < η₃ (finest first), with r = η₂/η₁ and
+/// r' = η₃/η₂, ε₂₁ = f₂ − f₁, ε₃₂ = f₃ − f₂ and q = ε₃₂ / ε₂₁. q ≤ 0 is oscillatory
+/// convergence.
+/// - A constant ratio r' = r: Roache (1998) Eq. 5.4.1 with Richardson's f₀, q = rᵖ, so
+///   p = ln q / ln r and f₀ = f₁ − ε₂₁ / (q − 1); 0 < q ≤ 1 is no convergence.
+/// - Otherwise f = f₀ + C ηᵖ gives q = rᵖ (r'ᵖ − 1)/(rᵖ − 1), which grows with p from
+///   ln r' / ln r at p → 0 (Celik et al. 2008, Eq. 3, solved here by bisection instead of
+///   their fixed point), and f₀ = f₁ − ε₂₁ / (rᵖ − 1) (their Eq. 4).
+pub fn richardson(f: [f64; 3], eta: [f64; 3]) -> Extrapolation {
     let (ratio, coarse_ratio) = (eta[1] / eta[0], eta[2] / eta[1]);
     let (e21, e32) = (f[1] - f[0], f[2] - f[1]);
     let scale = f
@@ -81,20 +76,25 @@ pub fn richardson_at(f: [f64; 3], eta: [f64; 3]) -> Extrapolation {
         return not_converged("the differences change sign (oscillation) or the finest pair agrees while the coarse pair does not");
     }
     // (p, rᵖ): at a constant ratio rᵖ is q itself.
-    let order = if (ratio / coarse_ratio - 1.0).abs() < 1e-6 {
+    let order = if is_constant_ratio(eta) {
         (q > 1.0).then(|| (q.ln() / ratio.ln(), q))
     } else {
         observed_order(q, ratio, coarse_ratio).map(|p| (p, ratio.powf(p)))
     };
     match order {
-        Some((order_p, r_p)) if order_p > 0.0 => Extrapolation::Converged {
+        Some((order_p, r_p)) => Extrapolation::Converged {
             value: f[0] - e21 / (r_p - 1.0),
             order_p,
             ratio,
             coarse_ratio,
         },
-        _ => not_converged("the differences do not shrink with refinement (observed order ≤ 0)"),
+        None => not_converged("the differences do not shrink with refinement (observed order ≤ 0)"),
     }
+}
+
+/// Whether η₁ < η₂ < η₃ refine by one ratio (to 1e-6), the case of Roache's closed form.
+pub fn is_constant_ratio(eta: [f64; 3]) -> bool {
+    (eta[1] * eta[1] / (eta[0] * eta[2]) - 1.0).abs() < 1e-6
 }
 
 /// The p > 0 with rᵖ (r'ᵖ − 1)/(rᵖ − 1) = q, or `None` when q is at or below the p → 0
@@ -138,7 +138,7 @@ mod tests {
         // f = 0.7 + 3 η² at η = 0.01, 0.0125, 0.015625: f₀ = 0.7 exactly and p = 2.
         for (p, c) in [(2.0, 3.0), (1.0, -0.4), (0.5, 0.02)] {
             let f = [0.01, 0.0125, 0.015625].map(|e: f64| 0.7 + c * e.powf(p));
-            match richardson(f, 1.25) {
+            match richardson(f, [0.01, 0.0125, 0.015625]) {
                 Extrapolation::Converged { value, order_p, .. } => {
                     assert!((value - 0.7).abs() < 1e-12, "{value}");
                     assert!((order_p - p).abs() < 1e-9, "{order_p}");
@@ -154,7 +154,7 @@ mod tests {
         let eta = [2.5e-3, 2.5e-3 * 4.0 / 3.0, 5e-3];
         for (p, c) in [(2.0, 3e3), (1.0, -40.0), (0.5, 0.2), (3.0, 1e6)] {
             let f = eta.map(|e: f64| 0.7 + c * e.powf(p));
-            match richardson_at(f, eta) {
+            match richardson(f, eta) {
                 Extrapolation::Converged {
                     value,
                     order_p,
@@ -171,7 +171,7 @@ mod tests {
         }
         // Differences shrinking more slowly than any p > 0 allows: ε₃₂/ε₂₁ ≤ ln r' / ln r.
         assert!(matches!(
-            richardson_at([1.0, 1.1, 1.24], eta),
+            richardson([1.0, 1.1, 1.24], eta),
             Extrapolation::NotConverged { .. }
         ));
     }
@@ -179,18 +179,21 @@ mod tests {
     #[test]
     fn oscillation_divergence_and_agreement_are_told_apart() {
         assert!(matches!(
-            richardson([1.0, 1.1, 1.05], 2.0),
+            richardson([1.0, 1.1, 1.05], [1.0, 2.0, 4.0]),
             Extrapolation::NotConverged { .. }
         ));
         assert!(matches!(
-            richardson([1.0, 1.1, 1.15], 2.0),
+            richardson([1.0, 1.1, 1.15], [1.0, 2.0, 4.0]),
             Extrapolation::NotConverged { .. }
         ));
         assert!(matches!(
-            richardson([1.0, 1.0, 1.2], 2.0),
+            richardson([1.0, 1.0, 1.2], [1.0, 2.0, 4.0]),
             Extrapolation::NotConverged { .. }
         ));
-        assert_eq!(richardson([2.0, 2.0, 2.0], 2.0).value(), Some(2.0));
+        assert_eq!(
+            richardson([2.0, 2.0, 2.0], [1.0, 2.0, 4.0]).value(),
+            Some(2.0)
+        );
     }
 
     #[test]
